@@ -1,0 +1,1 @@
+"""Estimation, feedback control (stabilizer), inverse kinematics and the controller."""

@@ -1,0 +1,1 @@
+"""Scenarios, sweeps, executors, the results store and the report."""

@@ -1,0 +1,1 @@
+"""The walking state machine: one module per phase (DSP, SSP, impact, glide)."""

@@ -1,0 +1,1 @@
+"""Walking pattern generation: pure math, no simulator (method.md §2-4)."""

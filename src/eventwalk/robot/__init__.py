@@ -1,0 +1,1 @@
+"""The Lola-like humanoid: parameters and the MuJoCo model built from them."""

@@ -1,0 +1,1 @@
+"""The MuJoCo simulation: model compilation, sensors, terrain, the closed loop, rendering."""
