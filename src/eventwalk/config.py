@@ -60,7 +60,7 @@ class GaitConfig:
     """Number of walking steps (the start and the stop step come on top)."""
     swing_height: float = 0.06
     """Clearance apex of the swing foot above the straight line between footholds [m]."""
-    cog_height: float = 0.90
+    cog_height: float = 1.00
     """Height of the three-mass model's upper-body mass above the ground [m]."""
     start_time: float = 1.0
     """Standing time before the first step [s]."""
@@ -90,7 +90,7 @@ class GaitConfig:
         check_range("gait.dsp_fraction", self.dsp_fraction, 0.05, 0.6)
         check_int("gait.n_steps", self.n_steps, 1, 500)
         check_range("gait.swing_height", self.swing_height, 0.01, 0.2)
-        check_range("gait.cog_height", self.cog_height, 0.6, 1.1)
+        check_range("gait.cog_height", self.cog_height, 0.7, 1.3)
         check_range("gait.start_time", self.start_time, 0.2, 10.0)
         check_range("gait.stand_time", self.stand_time, 0.0, 30.0)
         check_range("gait.zmp_heel_offset", self.zmp_heel_offset, -0.07, 0.1)
@@ -173,6 +173,8 @@ class EventConfig:
     """Minimum DSP duration ``t_min`` of eq. (3) [s] (one control cycle)."""
     glide_lower_speed: float = 0.25
     """Speed at which the force control lowers a gliding swing foot at most [m/s]."""
+    nominal_window: float = 0.02
+    """A touchdown this close to the planned end of the SSP is reported ``nominal`` [s]."""
 
     def validate(self) -> None:
         check_range("events.contact_force", self.contact_force, 1.0, 600.0)
@@ -184,6 +186,7 @@ class EventConfig:
         check_range("events.replan_glide_time", self.replan_glide_time, 0.0, 5.0)
         check_range("events.t_min", self.t_min, 0.001, 0.5)
         check_range("events.glide_lower_speed", self.glide_lower_speed, 0.0, 2.0)
+        check_range("events.nominal_window", self.nominal_window, 0.0, 0.2)
 
 
 @dataclass(frozen=True)
@@ -200,6 +203,8 @@ class SimConfig:
     """Standard deviation of the IMU orientation noise [deg] (seeded)."""
     ft_noise: float = 1.0
     """Standard deviation of the F/T force noise [N] (seeded)."""
+    ft_torque_noise: float = 0.05
+    """Standard deviation of the F/T torque noise [N m] (seeded)."""
 
     @property
     def physics_dt(self) -> float:
@@ -211,6 +216,7 @@ class SimConfig:
         check_range("sim.max_time", self.max_time, 0.1, 3600.0)
         check_range("sim.imu_noise_deg", self.imu_noise_deg, 0.0, 5.0)
         check_range("sim.ft_noise", self.ft_noise, 0.0, 50.0)
+        check_range("sim.ft_torque_noise", self.ft_torque_noise, 0.0, 5.0)
 
 
 MODES = ("normal", "impact", "impact+glide")

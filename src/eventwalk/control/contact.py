@@ -1,0 +1,53 @@
+"""Contact detection from the sole switches and the foot F/T sensors (method.md §5).
+
+A foot is *touching* when its F/T normal force exceeds ``contact_force`` or one of its sole
+areas (heel, toe) reports more than ``contact_touch``. The raw signal is debounced: a
+change of state counts only after it has persisted ``contact_debounce`` cycles, so the
+bounce of an impact does not toggle the state. It is the only way the controller learns
+where the ground is.
+"""
+
+from __future__ import annotations
+
+from eventwalk.config import EventConfig
+from eventwalk.records import SensorRecord
+
+
+class FootContact:
+    """Debounced contact state of one foot."""
+
+    def __init__(self, cfg: EventConfig, initial: bool = True) -> None:
+        self.cfg = cfg
+        self.state = initial
+        self._count = 0
+
+    def raw(self, fz: float, heel: float, toe: float) -> bool:
+        """The undebounced contact signal."""
+        c = self.cfg
+        return fz > c.contact_force or heel > c.contact_touch or toe > c.contact_touch
+
+    def update(self, fz: float, heel: float, toe: float) -> bool:
+        """Feed one cycle's readings; returns the debounced state."""
+        r = self.raw(fz, heel, toe)
+        if r == self.state:
+            self._count = 0
+        else:
+            self._count += 1
+            if self._count >= self.cfg.contact_debounce:
+                self.state = r
+                self._count = 0
+        return self.state
+
+
+class ContactDetector:
+    """Debounced contact state of both feet from a :class:`SensorRecord`."""
+
+    def __init__(self, cfg: EventConfig) -> None:
+        self.left = FootContact(cfg)
+        self.right = FootContact(cfg)
+
+    def update(self, s: SensorRecord) -> dict[str, bool]:
+        return {
+            "l": self.left.update(float(s.ft_left.force[2]), *map(float, s.sole_left)),
+            "r": self.right.update(float(s.ft_right.force[2]), *map(float, s.sole_right)),
+        }

@@ -1,0 +1,245 @@
+"""The walking controller: sensors in, joint position commands out (paper Fig. 2).
+
+One control cycle (1 ms), as data flows::
+
+    SensorRecord -> contact detection -> state machine (DSP/SSP/impact/glide)
+                 -> pattern sample (replanned once per step) -> phase command
+                 -> estimation (IMU, kinematics, F/T -> ZMP, CoG)
+                 -> stabilizer (inclination control, load split, foot admittance)
+                 -> inverse kinematics -> CommandRecord
+
+The controller never touches a simulator: it reads :class:`~eventwalk.records.SensorRecord`
+and answers with :class:`~eventwalk.records.CommandRecord`. It uses MuJoCo only as a
+kinematics library on its own copy of the robot model (inside the estimator).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from eventwalk.config import RunConfig
+from eventwalk.control import ik
+from eventwalk.control.contact import ContactDetector
+from eventwalk.control.estimation import Estimate, StateEstimator
+from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
+from eventwalk.control.stabilizer import FootMeasurement, FootOffsets, Stabilizer
+from eventwalk.phases.base import Command, StepEvent
+from eventwalk.phases.machine import PhaseMachine
+from eventwalk.planning.footsteps import plan_straight
+from eventwalk.planning.pattern import PatternGenerator, PatternSample
+from eventwalk.planning.three_mass import ThreeMassParams
+from eventwalk.records import CommandRecord, FloatArray, SensorRecord
+from eventwalk.robot.params import JOINT_NAMES
+
+_EYE = np.eye(3)
+
+
+@dataclass(frozen=True, slots=True)
+class Telemetry:
+    """What the controller logs each cycle (world frame, SI units)."""
+
+    t: float
+    phase: str
+    step: int
+    zmp_ref: FloatArray
+    zmp: FloatArray
+    cog_ref: FloatArray
+    cog: FloatArray
+    pitch_deg: float
+    roll_deg: float
+    contact_left: bool
+    contact_right: bool
+    fz_left: float
+    fz_right: float
+    joint_limit: bool
+
+
+def upper_body_offset(estimator: StateEstimator, q: FloatArray, m_foot_bodies: list[int]) -> FloatArray:
+    """Vector from the ``upper_body`` origin to the three-mass model's upper-body mass.
+
+    The upper-body mass of eq. (1) is everything but the bodies lumped into the two foot
+    masses; its centre of mass is computed once, in the standing pose, with the controller's
+    own kinematic model.
+    """
+    com_all = estimator.com(q, np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
+    mass = estimator.model.body_mass
+    xipos = estimator.data.xipos
+    m_total = float(mass.sum())
+    m_feet = float(mass[m_foot_bodies].sum())
+    feet_moment = mass[m_foot_bodies] @ xipos[m_foot_bodies]
+    return np.asarray((com_all * m_total - feet_moment) / (m_total - m_feet))
+
+
+class WalkingController:
+    """Lola's walking control for one walk (pattern, state machine, feedback, IK).
+
+    Args:
+        cfg: the run configuration (mode, gait, gains, events, robot).
+        ground_z: the height of the ground the robot stands on at the start; it plans for
+            flat ground at that height (it never sees the terrain).
+    """
+
+    def __init__(self, cfg: RunConfig, ground_z: float = 0.0) -> None:
+        self.cfg = cfg
+        self.robot = cfg.robot
+        gait = cfg.gait
+        p = self.robot
+        self.dt = cfg.sim.control_dt
+        self.ankle = np.array([0.0, 0.0, p.ankle_height])
+        half = 0.5 * gait.step_width
+        left0 = np.array([0.0, half, ground_z])
+        right0 = np.array([0.0, -half, ground_z])
+        self.estimator = StateEstimator(p)
+        model = self.estimator.model
+        foot_bodies = [
+            model.body(f"{s}_{b}").id for s in "lr" for b in ("shank", "ankle_link", "foot", "toe")
+        ]
+        m_foot = float(model.body_mass[foot_bodies].sum()) / 2.0
+        self.masses = ThreeMassParams(m_body=float(model.body_mass.sum()) - 2 * m_foot, m_foot=m_foot)
+        self.footsteps = plan_straight(gait, left0, right0)
+        self.pattern = PatternGenerator(gait, cfg.collocation, self.masses, self.footsteps)
+        # standing pose: ankles under the hips, the upper-body mass at the planned height
+        q_stand = self._standing_q(gait.cog_height)
+        self.body_offset = upper_body_offset(self.estimator, q_stand, foot_bodies)
+        cog0 = np.array([0.0, 0.0])
+        self.pattern.replan(0.0, cog0, np.zeros(2), np.zeros(2))
+        self.machine = PhaseMachine(cfg.events, cfg.impact_enabled, cfg.glide_enabled)
+        self.contacts = ContactDetector(cfg.events)
+        self.stabilizer = Stabilizer(cfg.control, float(model.body_mass.sum()), self.dt)
+        self.anchor = {"l": left0 + self.ankle, "r": right0 + self.ankle}
+        self._replanned_step = -1
+        self.joint_limit = False
+        self.limited_joints: set[str] = set()
+        self.telemetry: Telemetry | None = None
+        self.estimate: Estimate | None = None
+
+    # ------------------------------------------------------------------ setup
+    def _standing_q(self, cog_height: float) -> FloatArray:
+        p = self.robot
+        half = 0.5 * self.cfg.gait.step_width
+        body = np.array([0.0, 0.0, cog_height - 0.05])
+        res = ik.solve(
+            p, body, _EYE,
+            np.array([0.0, half, p.ankle_height]), _EYE,
+            np.array([0.0, -half, p.ankle_height]), _EYE,
+        )
+        return res.q
+
+    def initial_pose(self) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``(base_pos, base_quat, q)`` of the robot standing at the start of the walk."""
+        s = self.pattern.sample(0.0)
+        res = self._ik(s.cog_pos, s.foot_pos_left, s.foot_pos_right, None)
+        return s.cog_pos - self.body_offset, np.array([1.0, 0.0, 0.0, 0.0]), res.q
+
+    @property
+    def events(self) -> list[StepEvent]:
+        return self.machine.ctx.events
+
+    @property
+    def phase(self) -> str:
+        return self.machine.name
+
+    @property
+    def done_time(self) -> float:
+        """The planned end of the walk (standing time included) [s]."""
+        return float(self.pattern.end_time)
+
+    # ------------------------------------------------------------------ cycle
+    def _ik(
+        self,
+        cog: FloatArray,
+        foot_left: FloatArray,
+        foot_right: FloatArray,
+        offsets: FootOffsets | None,
+    ) -> ik.IKResult:
+        p = self.robot
+        body = cog - self.body_offset
+        al = foot_left + self.ankle
+        ar = foot_right + self.ankle
+        if offsets is None:
+            rl = rr = _EYE
+        else:
+            al = al.copy()
+            ar = ar.copy()
+            al[2] += offsets.dz_left
+            ar[2] += offsets.dz_right
+            rl = rpy_to_matrix(float(offsets.rot_left[0]), float(offsets.rot_left[1]), 0.0)
+            rr = rpy_to_matrix(float(offsets.rot_right[0]), float(offsets.rot_right[1]), 0.0)
+        return ik.solve(p, body, _EYE, al, rl, ar, rr)
+
+    def step(self, s: SensorRecord) -> CommandRecord:
+        """One control cycle."""
+        t = s.t
+        contact = self.contacts.update(s)
+        sample = self.pattern.sample(t)
+        if sample.phase == "DSP" and sample.step != self._replanned_step and t > 0.0:
+            # Lola replans the CoG once per step, from the running reference's state.
+            self._replanned_step = sample.step
+            self.pattern.replan(t, sample.cog_pos[:2], sample.cog_vel[:2], sample.cog_acc[:2])
+            sample = self.pattern.sample(t)
+        cmd = self.machine.update(t, contact, sample)
+        est = self._estimate(s, cmd)
+        g = self.cfg.gait
+        del g
+        meas = {
+            "l": FootMeasurement(est.fz_left, est.cop_left),
+            "r": FootMeasurement(est.fz_right, est.cop_right),
+        }
+        roll = math.radians(est.roll_deg)
+        pitch = math.radians(est.pitch_deg)
+        gyro = s.imu_gyro
+        offsets = self.stabilizer.update(
+            roll=roll,
+            pitch=pitch,
+            roll_rate=float(gyro[0]),
+            pitch_rate=float(gyro[1]),
+            zmp_ref=cmd.zmp,
+            load_left=cmd.load_left,
+            contact=contact,
+            force_controlled={"l": cmd.force_left, "r": cmd.force_right},
+            feet_xy={"l": cmd.foot_left[:2], "r": cmd.foot_right[:2]},
+            meas=meas,
+        )
+        res = self._ik(cmd.cog_pos, cmd.foot_left, cmd.foot_right, offsets)
+        if res.limited:
+            self.joint_limit = True
+            self.limited_joints.update(res.limited_joints)
+        self.estimate = est
+        self.telemetry = Telemetry(
+            t=t,
+            phase=cmd.phase,
+            step=cmd.step,
+            zmp_ref=cmd.zmp,
+            zmp=est.zmp,
+            cog_ref=cmd.cog_pos,
+            cog=est.com,
+            pitch_deg=est.pitch_deg,
+            roll_deg=est.roll_deg,
+            contact_left=contact["l"],
+            contact_right=contact["r"],
+            fz_left=est.fz_left,
+            fz_right=est.fz_right,
+            joint_limit=res.limited,
+        )
+        return CommandRecord(q_des=res.q)
+
+    def _estimate(self, s: SensorRecord, cmd: Command) -> Estimate:
+        """State estimate anchored at the stance foot (or both in double support)."""
+        if cmd.force_left and cmd.force_right:
+            stance = "both"
+        elif cmd.force_left:
+            stance = "l"
+        else:
+            stance = "r"
+        self.anchor["l"] = cmd.foot_left + self.ankle
+        self.anchor["r"] = cmd.foot_right + self.ankle
+        ground = float(cmd.foot_left[2] if stance == "l" else cmd.foot_right[2])
+        if stance == "both":
+            ground = 0.5 * float(cmd.foot_left[2] + cmd.foot_right[2])
+        return self.estimator.update(s, stance, self.anchor, ground_z=ground)
+
+
+__all__ = ["WalkingController", "Telemetry", "JOINT_NAMES", "matrix_to_quat", "PatternSample"]

@@ -1,0 +1,429 @@
+"""Closed-form inverse (and forward) kinematics of the legs at 1 kHz.
+
+Conventions are those of :mod:`eventwalk.robot.params`: the root body ``upper_body`` has its
+origin at the pelvis joint point; the ``pelvis`` body turns about that point by
+``pelvis_yaw`` (z) then ``pelvis_roll`` (x); the hip joints ``hip_yaw`` (z), ``hip_roll`` (x),
+``hip_pitch`` (y) intersect at ``(0, +-hip_spacing/2, -pelvis_to_hip)`` in the pelvis frame;
+``knee`` (y) is ``thigh_length`` below the hip, the ankle joints ``ankle_pitch`` (y),
+``ankle_roll`` (x) intersect ``shank_length`` below the knee. So the foot (sole) orientation is
+
+    R_foot = R_body Rz(pelvis_yaw) Rx(pelvis_roll) Rz(hip_yaw) Rx(hip_roll) Ry(hip_pitch)
+             Ry(knee) Ry(ankle_pitch) Rx(ankle_roll)
+
+and the ankle point is ``hip - thigh_length * R_thigh[:, 2] - shank_length * R_shank[:, 2]``.
+The toe joint moves only the toe segment: it does not change the ankle pose and is passed
+through.
+
+The leg IK is Kajita's closed form ("Introduction to Humanoid Robotics", sec. 2.5) with the
+pelvis joints' rotation in the hip frame. The knee takes the positive (flexed) branch, hip
+yaw comes from ``atan2`` and stays near 0 for straight walking, so the solution is
+continuous. Everything is scalar ``math``: about 15 us for both legs in CPython
+(``benchmarks/bench_ik.py``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, N_JOINTS, RobotParams
+
+FloatArray = NDArray[np.float64]
+Mat = tuple[float, float, float, float, float, float, float, float, float]
+"""A rotation matrix as 9 floats, row-major."""
+Vec = tuple[float, float, float]
+
+__all__ = [
+    "IKResult",
+    "RELAXED_ARM_POSE",
+    "default_q",
+    "feet_scalar",
+    "forward_feet",
+    "leg_frames",
+    "solve",
+]
+
+RELAXED_ARM_POSE: dict[str, float] = {
+    "r_shoulder_pitch": 0.0,
+    "r_shoulder_roll": -0.12,
+    "r_elbow": -0.35,
+    "l_shoulder_pitch": 0.0,
+    "l_shoulder_roll": 0.12,
+    "l_elbow": -0.35,
+}
+"""Arms hanging slightly out and bent (inside the software ranges) [rad]."""
+
+_I_HIP_YAW = {"l": JOINT_NAMES.index("l_hip_yaw"), "r": JOINT_NAMES.index("r_hip_yaw")}
+_I_TOE = {"l": JOINT_NAMES.index("l_toe"), "r": JOINT_NAMES.index("r_toe")}
+_LEG_IDX = frozenset(JOINT_NAMES.index(f"{s}_{j}") for s in "lr" for j in LEG_JOINTS)
+_UPPER_IDX = tuple(i for i in range(N_JOINTS) if i not in _LEG_IDX)
+_NAME_IDX = {n: i for i, n in enumerate(JOINT_NAMES)}
+
+
+@dataclass(frozen=True, slots=True)
+class IKResult:
+    """The joint solution of one IK call.
+
+    Attributes:
+        q: the 24 joint positions [rad], order of ``JOINT_NAMES``, inside the software ranges.
+        limited: some joint was clipped to its software range (or a leg was out of reach),
+            so the targets are not met exactly.
+        limited_joints: the names of the clipped joints, in ``JOINT_NAMES`` order.
+        reachable: both ankle targets lie within the legs' reach (hip-ankle distance inside
+            the range the knee's software limits allow). When not, the knee is at its limit
+            and the ankle sits at the nearest reachable point on the hip-ankle line.
+    """
+
+    q: FloatArray
+    limited: bool
+    limited_joints: tuple[str, ...]
+    reachable: bool
+
+
+class _Geom:
+    """Per-``RobotParams`` constants of the IK, built once and cached."""
+
+    __slots__ = (
+        "params",
+        "l1",
+        "l2",
+        "half_spacing",
+        "pelvis_to_hip",
+        "lo",
+        "hi",
+        "knee_lo",
+        "knee_hi",
+        "cos_knee_lo",
+        "cos_knee_hi",
+        "default_q",
+    )
+
+    def __init__(self, params: RobotParams) -> None:
+        self.params = params
+        self.l1 = float(params.thigh_length)
+        self.l2 = float(params.shank_length)
+        self.half_spacing = 0.5 * float(params.hip_spacing)
+        self.pelvis_to_hip = float(params.pelvis_to_hip)
+        rng = [params.software_range(n) for n in JOINT_NAMES]
+        self.lo = [r[0] for r in rng]
+        self.hi = [r[1] for r in rng]
+        klo, khi = params.software_range("l_knee")
+        if khi <= 0.0 or khi > math.pi:
+            raise ValueError(f"knee software range {klo, khi} leaves no flexed leg")
+        self.knee_lo = max(klo, 0.0)
+        self.knee_hi = khi
+        self.cos_knee_lo = math.cos(self.knee_lo)
+        self.cos_knee_hi = math.cos(self.knee_hi)
+        q = [0.0] * N_JOINTS
+        for name, v in RELAXED_ARM_POSE.items():
+            q[_NAME_IDX[name]] = v
+        for i in _UPPER_IDX:  # 0 may lie outside a software range: clip the default
+            q[i] = min(max(q[i], self.lo[i]), self.hi[i])
+        self.default_q = q
+
+
+_CACHE: dict[int, _Geom] = {}
+
+
+def _geom(params: RobotParams) -> _Geom:
+    g = _CACHE.get(id(params))
+    if g is None or g.params is not params:
+        if len(_CACHE) > 64:
+            _CACHE.clear()
+        g = _Geom(params)
+        _CACHE[id(params)] = g
+    return g
+
+
+def default_q(params: RobotParams) -> FloatArray:
+    """The default joint vector: legs and pelvis 0, relaxed arms, head 0 (clipped)."""
+    return np.array(_geom(params).default_q)
+
+
+# --- scalar 3x3 helpers (row-major 9-tuples) ------------------------------------------
+
+
+def _mat(rot: ArrayLike) -> Mat:
+    (a, b, c), (d, e, f), (g, h, i) = np.asarray(rot, dtype=float).tolist()
+    return (a, b, c, d, e, f, g, h, i)
+
+
+def _vec(p: ArrayLike) -> Vec:
+    x, y, z = np.asarray(p, dtype=float).tolist()
+    return (x, y, z)
+
+
+def _mul_rz(m: Mat, a: float) -> Mat:
+    """``m @ Rz(a)``."""
+    c, s = math.cos(a), math.sin(a)
+    m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
+    return (
+        m0 * c + m1 * s, m1 * c - m0 * s, m2,
+        m3 * c + m4 * s, m4 * c - m3 * s, m5,
+        m6 * c + m7 * s, m7 * c - m6 * s, m8,
+    )  # fmt: skip
+
+
+def _mul_rx(m: Mat, a: float) -> Mat:
+    """``m @ Rx(a)``."""
+    c, s = math.cos(a), math.sin(a)
+    m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
+    return (
+        m0, m1 * c + m2 * s, m2 * c - m1 * s,
+        m3, m4 * c + m5 * s, m5 * c - m4 * s,
+        m6, m7 * c + m8 * s, m8 * c - m7 * s,
+    )  # fmt: skip
+
+
+def _mul_ry(m: Mat, a: float) -> Mat:
+    """``m @ Ry(a)``."""
+    c, s = math.cos(a), math.sin(a)
+    m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
+    return (
+        m0 * c - m2 * s, m1, m0 * s + m2 * c,
+        m3 * c - m5 * s, m4, m3 * s + m5 * c,
+        m6 * c - m8 * s, m7, m6 * s + m8 * c,
+    )  # fmt: skip
+
+
+def _np_mat(m: Mat) -> FloatArray:
+    return np.array(m).reshape(3, 3)
+
+
+def _pelvis(g: _Geom, pb: Vec, rb: Mat, q_pyaw: float, q_proll: float) -> tuple[Mat, Vec, Vec]:
+    """Pelvis rotation and the world positions of the left and right hip points."""
+    rp = _mul_rx(_mul_rz(rb, q_pyaw), q_proll)
+    hs, ph = g.half_spacing, g.pelvis_to_hip
+    bx = pb[0] - ph * rp[2]
+    by = pb[1] - ph * rp[5]
+    bz = pb[2] - ph * rp[8]
+    hip_l = (bx + hs * rp[1], by + hs * rp[4], bz + hs * rp[7])
+    hip_r = (bx - hs * rp[1], by - hs * rp[4], bz - hs * rp[7])
+    return rp, hip_l, hip_r
+
+
+# --- inverse kinematics ---------------------------------------------------------------
+
+
+def _leg_ik(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec, pa: Vec, f: Mat) -> bool:
+    """One leg's six joints into ``q[i0:i0+6]`` (unclipped except the knee); reachable?"""
+    l1, l2 = g.l1, g.l2
+    dx, dy, dz = hip[0] - pa[0], hip[1] - pa[1], hip[2] - pa[2]
+    f00, f01, f02, f10, f11, f12, f20, f21, f22 = f
+    # ankle -> hip in the foot frame
+    rx = f00 * dx + f10 * dy + f20 * dz
+    ry = f01 * dx + f11 * dy + f21 * dz
+    rz = f02 * dx + f12 * dy + f22 * dz
+    ck = (rx * rx + ry * ry + rz * rz - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
+    reachable = True
+    if ck >= g.cos_knee_lo:  # too far: the knee would have to straighten past its limit
+        kn = g.knee_lo
+        reachable = ck <= g.cos_knee_lo + 1e-12
+    elif ck <= g.cos_knee_hi:  # too close: the knee would have to fold past its limit
+        kn = g.knee_hi
+        reachable = ck >= g.cos_knee_hi - 1e-12
+    else:
+        kn = math.acos(ck)
+    sk, ckn = math.sin(kn), math.cos(kn)
+    # |ankle_roll| < 90 deg: with the foot pitched more than 90 deg against the hip-ankle
+    # line (rz < 0) the roll keeps its sign and the pitch plane's z flips (Kajita's sign(rz))
+    if rz >= 0.0:
+        ar = math.atan2(ry, rz)
+        ap = -math.atan2(rx, math.sqrt(ry * ry + rz * rz))
+    else:
+        ar = math.atan2(-ry, -rz)
+        ap = -math.atan2(rx, -math.sqrt(ry * ry + rz * rz))
+    ap -= math.atan2(l1 * sk, l2 + l1 * ckn)
+    # Rz(hy) Rx(hr) Ry(hp) = Rp^T F Rx(-ar) Ry(-(ap + kn)); only 5 entries are needed
+    p0, p1, p2, p3, p4, p5, p6, p7, p8 = rp
+    m01 = p0 * f01 + p3 * f11 + p6 * f21
+    m11 = p1 * f01 + p4 * f11 + p7 * f21
+    m21 = p2 * f01 + p5 * f11 + p8 * f21
+    m02 = p0 * f02 + p3 * f12 + p6 * f22
+    m12 = p1 * f02 + p4 * f12 + p7 * f22
+    m22 = p2 * f02 + p5 * f12 + p8 * f22
+    m20 = p2 * f00 + p5 * f10 + p8 * f20
+    ca, sa = math.cos(ar), math.sin(ar)
+    n01 = ca * m01 - sa * m02
+    n11 = ca * m11 - sa * m12
+    n21 = ca * m21 - sa * m22
+    u2 = m21 * sa + m22 * ca
+    th = -(ap + kn)
+    ct, st = math.cos(th), math.sin(th)
+    n20 = m20 * ct - u2 * st
+    n22 = m20 * st + u2 * ct
+    q[i0] = math.atan2(-n01, n11)
+    q[i0 + 1] = math.atan2(n21, math.sqrt(n01 * n01 + n11 * n11))
+    q[i0 + 2] = math.atan2(-n20, n22)
+    q[i0 + 3] = kn
+    q[i0 + 4] = ap
+    q[i0 + 5] = ar
+    return reachable
+
+
+def _upper(g: _Geom, q_upper: Mapping[str, float] | ArrayLike | None) -> list[float]:
+    if q_upper is None:
+        return g.default_q.copy()
+    if isinstance(q_upper, Mapping):
+        q = g.default_q.copy()
+        for name, v in q_upper.items():
+            i = _NAME_IDX.get(name)
+            if i is None or i in _LEG_IDX:
+                raise ValueError(f"q_upper: {name!r} is not a pelvis, arm or head joint")
+            q[i] = float(v)
+        return q
+    arr = np.asarray(q_upper, dtype=float)
+    if arr.shape != (N_JOINTS,):
+        raise ValueError(f"q_upper must be a mapping or a ({N_JOINTS},) vector, got {arr.shape}")
+    full = arr.tolist()
+    q = [0.0] * N_JOINTS
+    for i in _UPPER_IDX:
+        q[i] = full[i]
+    return q
+
+
+def solve(
+    params: RobotParams,
+    body_pos: ArrayLike,
+    body_rot: ArrayLike,
+    left_foot_pos: ArrayLike,
+    left_foot_rot: ArrayLike,
+    right_foot_pos: ArrayLike,
+    right_foot_rot: ArrayLike,
+    q_upper: Mapping[str, float] | Sequence[float] | FloatArray | None = None,
+    toe_left: float = 0.0,
+    toe_right: float = 0.0,
+) -> IKResult:
+    """Joint positions that put both ankles at their targets.
+
+    Args:
+        params: the robot.
+        body_pos, body_rot: world pose of the ``upper_body`` origin (the pelvis joint point).
+        left_foot_pos, right_foot_pos: world position of the ankle point (joint centre).
+        left_foot_rot, right_foot_rot: world orientation of the sole (foot body).
+        q_upper: the pelvis, arm and head joints: a mapping name -> angle overriding the
+            default pose (pelvis and head 0, :data:`RELAXED_ARM_POSE`), or a full
+            ``(24,)`` joint vector whose non-leg entries are used. The pelvis joints enter
+            the leg IK.
+        toe_left, toe_right: toe joint angles, passed through.
+
+    Every joint is clipped to ``params.software_range``; clipped joints are reported in
+    ``limited_joints``. An ankle target out of reach puts the knee at its limit, the
+    ankle on the hip-ankle line at the nearest reachable distance, and clears
+    ``reachable``.
+    """
+    g = _geom(params)
+    q = _upper(g, q_upper)
+    q[_I_TOE["l"]] = float(toe_left)
+    q[_I_TOE["r"]] = float(toe_right)
+    lo, hi = g.lo, g.hi
+    limited: list[int] = []
+    for i in _UPPER_IDX:
+        if q[i] < lo[i]:
+            q[i] = lo[i]
+            limited.append(i)
+        elif q[i] > hi[i]:
+            q[i] = hi[i]
+            limited.append(i)
+    rp, hip_l, hip_r = _pelvis(g, _vec(body_pos), _mat(body_rot), q[0], q[1])
+    il, ir = _I_HIP_YAW["l"], _I_HIP_YAW["r"]
+    ok_l = _leg_ik(g, q, il, rp, hip_l, _vec(left_foot_pos), _mat(left_foot_rot))
+    ok_r = _leg_ik(g, q, ir, rp, hip_r, _vec(right_foot_pos), _mat(right_foot_rot))
+    if not ok_l:
+        limited.append(il + 3)
+    if not ok_r:
+        limited.append(ir + 3)
+    for i in range(il, il + 7):
+        if q[i] < lo[i]:
+            q[i] = lo[i]
+            limited.append(i)
+        elif q[i] > hi[i]:
+            q[i] = hi[i]
+            limited.append(i)
+    for i in range(ir, ir + 7):
+        if q[i] < lo[i]:
+            q[i] = lo[i]
+            limited.append(i)
+        elif q[i] > hi[i]:
+            q[i] = hi[i]
+            limited.append(i)
+    names = tuple(JOINT_NAMES[i] for i in sorted(set(limited))) if limited else ()
+    return IKResult(np.array(q), bool(limited), names, ok_l and ok_r)
+
+
+# --- forward kinematics ---------------------------------------------------------------
+
+
+def _leg_fk(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec) -> tuple[Mat, Vec, Mat, Vec, Mat]:
+    """Thigh rotation, knee, shank rotation, ankle, foot rotation of one leg."""
+    rt = _mul_ry(_mul_rx(_mul_rz(rp, q[i0]), q[i0 + 1]), q[i0 + 2])
+    l1, l2 = g.l1, g.l2
+    knee = (hip[0] - l1 * rt[2], hip[1] - l1 * rt[5], hip[2] - l1 * rt[8])
+    rs = _mul_ry(rt, q[i0 + 3])
+    ankle = (knee[0] - l2 * rs[2], knee[1] - l2 * rs[5], knee[2] - l2 * rs[8])
+    rf = _mul_rx(_mul_ry(rs, q[i0 + 4]), q[i0 + 5])
+    return rt, knee, rs, ankle, rf
+
+
+def _q_list(q: ArrayLike) -> list[float]:
+    ql = np.asarray(q, dtype=float).tolist()
+    if len(ql) != N_JOINTS:
+        raise ValueError(f"q must have {N_JOINTS} entries, got {len(ql)}")
+    return ql
+
+
+def feet_scalar(
+    params: RobotParams, q: list[float], body_pos: Vec, body_rot: Mat
+) -> tuple[Vec, Mat, Vec, Mat]:
+    """:func:`forward_feet` on plain floats: ``q`` a list of 24, rotations row-major 9-tuples."""
+    g = _geom(params)
+    rp, hip_l, hip_r = _pelvis(g, body_pos, body_rot, q[0], q[1])
+    *_, al, fl = _leg_fk(g, q, _I_HIP_YAW["l"], rp, hip_l)
+    *_, ar, fr = _leg_fk(g, q, _I_HIP_YAW["r"], rp, hip_r)
+    return al, fl, ar, fr
+
+
+def forward_feet(
+    params: RobotParams, q: ArrayLike, body_pos: ArrayLike, body_rot: ArrayLike
+) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+    """World ankle points and sole orientations ``(p_left, R_left, p_right, R_right)``.
+
+    ``q`` is the 24-joint vector; ``body_pos``/``body_rot`` the ``upper_body`` pose.
+    """
+    al, fl, ar, fr = feet_scalar(params, _q_list(q), _vec(body_pos), _mat(body_rot))
+    return np.array(al), _np_mat(fl), np.array(ar), _np_mat(fr)
+
+
+@dataclass(frozen=True, slots=True)
+class LegFrames:
+    """World frames along one leg (joint points and the rotations of the links below)."""
+
+    hip: FloatArray
+    thigh_rot: FloatArray
+    knee: FloatArray
+    shank_rot: FloatArray
+    ankle: FloatArray
+    foot_rot: FloatArray
+
+
+def leg_frames(
+    params: RobotParams, q: ArrayLike, body_pos: ArrayLike, body_rot: ArrayLike
+) -> tuple[FloatArray, LegFrames, LegFrames]:
+    """Pelvis rotation and both legs' frames ``(R_pelvis, left, right)`` in the world."""
+    g = _geom(params)
+    ql = _q_list(q)
+    rp, hip_l, hip_r = _pelvis(g, _vec(body_pos), _mat(body_rot), ql[0], ql[1])
+    out = []
+    for side, hip in (("l", hip_l), ("r", hip_r)):
+        rt, knee, rs, ankle, rf = _leg_fk(g, ql, _I_HIP_YAW[side], rp, hip)
+        out.append(
+            LegFrames(
+                np.array(hip), _np_mat(rt), np.array(knee), _np_mat(rs), np.array(ankle),
+                _np_mat(rf),
+            )
+        )  # fmt: skip
+    return _np_mat(rp), out[0], out[1]

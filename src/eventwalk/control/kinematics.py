@@ -1,0 +1,143 @@
+"""Small rotation helpers for the 1 kHz control loop (pure NumPy / ``math``).
+
+Conventions (see :mod:`eventwalk.robot.params`): right-handed rotations, column vectors,
+``R`` maps a body's coordinates into the world (``p_world = R @ p_body``). Quaternions are
+``(w, x, y, z)`` with ``w >= 0`` on output. Euler angles are the aerospace Z-Y-X sequence,
+``R = rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)``: roll about x, pitch about y, yaw about z.
+
+Everything here is scalar ``math`` work plus one array construction, which is several
+times faster than NumPy's vectorised routines on 3x3 data.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FloatArray = NDArray[np.float64]
+Rows9 = tuple[float, float, float, float, float, float, float, float, float]
+"""A 3x3 matrix as 9 floats, row-major."""
+
+__all__ = [
+    "matrix_to_quat",
+    "matrix_to_rpy",
+    "matrix_to_ypr",
+    "quat_to_matrix",
+    "quat_to_rows",
+    "quat_to_rpy",
+    "rot_x",
+    "rot_y",
+    "rot_z",
+    "rpy_to_matrix",
+]
+
+
+def rot_x(a: float) -> FloatArray:
+    """Rotation by ``a`` [rad] about x."""
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def rot_y(a: float) -> FloatArray:
+    """Rotation by ``a`` [rad] about y."""
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def rot_z(a: float) -> FloatArray:
+    """Rotation by ``a`` [rad] about z."""
+    c, s = math.cos(a), math.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def rpy_to_matrix(roll: float, pitch: float, yaw: float) -> FloatArray:
+    """``rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)``."""
+    cr, sr = math.cos(roll), math.sin(roll)
+    cp, sp = math.cos(pitch), math.sin(pitch)
+    cy, sy = math.cos(yaw), math.sin(yaw)
+    return np.array(
+        [
+            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+            [-sp, cp * sr, cp * cr],
+        ]
+    )
+
+
+def matrix_to_rpy(rot: ArrayLike) -> tuple[float, float, float]:
+    """``(roll, pitch, yaw)`` of a rotation matrix, inverse of :func:`rpy_to_matrix`.
+
+    ``pitch`` is in ``[-pi/2, pi/2]``; at the singularity (``|pitch| = pi/2``) roll is 0.
+    """
+    (r00, r01, _), (r10, r11, _), (r20, r21, r22) = np.asarray(rot, dtype=float).tolist()
+    return _rpy(r00, r01, r10, r11, r20, r21, r22)
+
+
+def matrix_to_ypr(rot: ArrayLike) -> tuple[float, float, float]:
+    """``(yaw, pitch, roll)`` of a rotation matrix (same decomposition as ``matrix_to_rpy``)."""
+    roll, pitch, yaw = matrix_to_rpy(rot)
+    return yaw, pitch, roll
+
+
+def _rpy(
+    r00: float, r01: float, r10: float, r11: float, r20: float, r21: float, r22: float
+) -> tuple[float, float, float]:
+    cp = math.hypot(r21, r22)
+    pitch = math.atan2(-r20, cp)
+    if cp < 1e-12:  # gimbal lock: roll := 0, the whole heading goes into yaw
+        return 0.0, pitch, math.atan2(-r01, r11)
+    return math.atan2(r21, r22), pitch, math.atan2(r10, r00)
+
+
+def quat_to_rows(w: float, x: float, y: float, z: float) -> Rows9:
+    """The rotation matrix of quaternion ``(w, x, y, z)`` (normalised here) as 9 floats,
+    row-major: the scalar core of :func:`quat_to_matrix`."""
+    n = w * w + x * x + y * y + z * z
+    if n < 1e-300:
+        raise ValueError("zero quaternion")
+    s = 2.0 / n
+    xx, yy, zz = x * x * s, y * y * s, z * z * s
+    xy, xz, yz = x * y * s, x * z * s, y * z * s
+    wx, wy, wz = w * x * s, w * y * s, w * z * s
+    return (
+        1.0 - yy - zz, xy - wz, xz + wy,
+        xy + wz, 1.0 - xx - zz, yz - wx,
+        xz - wy, yz + wx, 1.0 - xx - yy,
+    )  # fmt: skip
+
+
+def quat_to_matrix(quat: ArrayLike) -> FloatArray:
+    """Rotation matrix of a quaternion ``(w, x, y, z)`` (normalised here)."""
+    w, x, y, z = np.asarray(quat, dtype=float).tolist()
+    return np.array(quat_to_rows(w, x, y, z)).reshape(3, 3)
+
+
+def quat_to_rpy(quat: ArrayLike) -> tuple[float, float, float]:
+    """``(roll, pitch, yaw)`` of a quaternion ``(w, x, y, z)`` without building the matrix."""
+    w, x, y, z = np.asarray(quat, dtype=float).tolist()
+    r00, r01, _, r10, r11, _, r20, r21, r22 = quat_to_rows(w, x, y, z)
+    return _rpy(r00, r01, r10, r11, r20, r21, r22)
+
+
+def matrix_to_quat(rot: ArrayLike) -> FloatArray:
+    """Quaternion ``(w, x, y, z)``, ``w >= 0``, of a rotation matrix (Shepperd's method)."""
+    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = np.asarray(rot, dtype=float).tolist()
+    tr = m00 + m11 + m22
+    if tr >= m00 and tr >= m11 and tr >= m22:
+        s = 2.0 * math.sqrt(max(1.0 + tr, 0.0))
+        w, x, y, z = 0.25 * s, (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s
+    elif m00 >= m11 and m00 >= m22:
+        s = 2.0 * math.sqrt(max(1.0 + m00 - m11 - m22, 0.0))
+        w, x, y, z = (m21 - m12) / s, 0.25 * s, (m01 + m10) / s, (m02 + m20) / s
+    elif m11 >= m22:
+        s = 2.0 * math.sqrt(max(1.0 + m11 - m00 - m22, 0.0))
+        w, x, y, z = (m02 - m20) / s, (m01 + m10) / s, 0.25 * s, (m12 + m21) / s
+    else:
+        s = 2.0 * math.sqrt(max(1.0 + m22 - m00 - m11, 0.0))
+        w, x, y, z = (m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s
+    if w < 0.0:
+        w, x, y, z = -w, -x, -y, -z
+    n = math.sqrt(w * w + x * x + y * y + z * z)
+    return np.array([w / n, x / n, y / n, z / n])

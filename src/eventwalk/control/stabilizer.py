@@ -1,0 +1,180 @@
+"""Hybrid position/force feedback control (method.md §6; Buschmann et al., IROS 2009).
+
+The ideal pattern is modified in three steps every control cycle:
+
+1. **Inclination control.** The upper body's roll/pitch error from the IMU gives a correcting
+   moment added to the ideal (zero) contact moment about the reference ZMP::
+
+       dT = Kp (phi_d - phi) + Kd (phid_d - phid),     phi_d = phid_d = 0
+
+   A positive pitch (leaning forward) asks for a negative ground moment about y, i.e. a
+   centre of pressure moved towards the toes, which rights the robot.
+2. **Load split.** The desired total force ``F = (0, 0, m g)`` and moment act at the ZMP
+   reference; foot ``i`` carries the share ``lambda_i`` of the load distribution::
+
+       F_i = lambda_i F,   T_i = lambda_i (dT + (p_zmp - p_i) x F)
+
+   with ``p_i`` the foot's ground point under the ankle.
+3. **Foot admittance** on the ideal foot poses (position-controlled robot, so force control
+   means moving the foot targets). Per foot, for roll and pitch::
+
+       d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau
+
+   ``T`` here is the moment the ground exerts on the foot about its ground point: a foot
+   pushed harder on its heel than desired yields heel-up (positive pitch), which is how a
+   compliant foot behaves, and moves the centre of pressure towards the desired one. (The
+   method's ``K_T (T_d - T)`` is the same law written for the moment the foot exerts on the
+   ground.) In double support the difference of the normal forces is controlled too::
+
+       d(dz)/dt = K_F (dF_des - dF_meas) - dz / tau,   dF = F_left - F_right
+
+   and the feet are moved by ``-dz/2`` (left) and ``+dz/2`` (right): a left foot that
+   carries less than its share is lowered. A swing foot is position controlled: its
+   offsets return to zero with ``tau`` and no force term.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from eventwalk.config import ControlConfig
+from eventwalk.records import FloatArray
+
+G = 9.81
+
+
+@dataclass(frozen=True, slots=True)
+class FootOffsets:
+    """The admittance's modification of the ideal foot poses.
+
+    ``rot_left``/``rot_right`` are (roll, pitch) [rad] of the sole about the ankle;
+    ``dz_left``/``dz_right`` vertical offsets [m].
+    """
+
+    rot_left: FloatArray
+    rot_right: FloatArray
+    dz_left: float
+    dz_right: float
+
+
+@dataclass(frozen=True, slots=True)
+class FootMeasurement:
+    """Measured normal force [N] and centre of pressure (world x, y) of one foot.
+
+    ``cop`` may be NaN when the foot carries no load.
+    """
+
+    fz: float
+    cop: FloatArray
+
+
+def inclination_moment(
+    roll: float, pitch: float, roll_rate: float, pitch_rate: float, cfg: ControlConfig
+) -> FloatArray:
+    """The correcting moment ``dT = (dT_x, dT_y)`` of the inclination control [N m]."""
+    return np.array(
+        [
+            -cfg.incl_kp * roll - cfg.incl_kd * roll_rate,
+            -cfg.incl_kp * pitch - cfg.incl_kd * pitch_rate,
+        ]
+    )
+
+
+def desired_foot_moment(
+    share: float, d_moment: FloatArray, zmp_ref: FloatArray, foot_xy: FloatArray, fz: float
+) -> FloatArray:
+    """Desired ground moment ``(T_x, T_y)`` on one foot about its ground point.
+
+    ``T_i = lambda_i (dT + (p_zmp - p_i) x F)`` with ``F = (0, 0, fz)``:
+    ``(p x F)_x = p_y fz`` and ``(p x F)_y = -p_x fz``.
+    """
+    dx = zmp_ref[0] - foot_xy[0]
+    dy = zmp_ref[1] - foot_xy[1]
+    return share * np.array([d_moment[0] + dy * fz, d_moment[1] - dx * fz])
+
+
+def measured_foot_moment(meas: FootMeasurement, foot_xy: FloatArray) -> FloatArray:
+    """Measured ground moment ``(T_x, T_y)`` on a foot about its ground point, from its CoP."""
+    if meas.fz <= 0.0 or not np.all(np.isfinite(meas.cop)):
+        return np.zeros(2)
+    return np.array(
+        [(meas.cop[1] - foot_xy[1]) * meas.fz, -(meas.cop[0] - foot_xy[0]) * meas.fz]
+    )
+
+
+class Stabilizer:
+    """Inclination control, load split and foot admittance, integrated at the control rate."""
+
+    def __init__(self, cfg: ControlConfig, total_mass: float, dt: float) -> None:
+        self.cfg = cfg
+        self.weight = total_mass * G
+        self.dt = dt
+        self.rot = {"l": np.zeros(2), "r": np.zeros(2)}
+        self.dz = 0.0
+        self.last_d_moment = np.zeros(2)
+
+    def reset(self) -> None:
+        self.rot = {"l": np.zeros(2), "r": np.zeros(2)}
+        self.dz = 0.0
+
+    def update(
+        self,
+        *,
+        roll: float,
+        pitch: float,
+        roll_rate: float,
+        pitch_rate: float,
+        zmp_ref: FloatArray,
+        load_left: float,
+        contact: dict[str, bool],
+        force_controlled: dict[str, bool],
+        feet_xy: dict[str, FloatArray],
+        meas: dict[str, FootMeasurement],
+    ) -> FootOffsets:
+        """One control cycle.
+
+        Args:
+            roll, pitch: upper-body inclination from the IMU [rad].
+            roll_rate, pitch_rate: its rate [rad/s].
+            zmp_ref: reference ZMP (x, y).
+            load_left: the load distribution's share of the left foot (0..1).
+            contact: whether each foot (``"l"``, ``"r"``) is sensed in contact.
+            force_controlled: whether each foot is under force control this cycle
+                (stance feet, a foot in double support or gliding down); otherwise it is
+                position controlled and its offsets decay.
+            feet_xy: each foot's planned ground point (x, y).
+            meas: each foot's measured normal force and CoP.
+        """
+        cfg = self.cfg
+        dt = self.dt
+        d_moment = inclination_moment(roll, pitch, roll_rate, pitch_rate, cfg)
+        self.last_d_moment = d_moment
+        shares = {"l": load_left, "r": 1.0 - load_left}
+        lim = cfg.max_foot_rotation
+        for side in ("l", "r"):
+            rot = self.rot[side]
+            rot -= rot * (dt / cfg.torque_tau)
+            if force_controlled[side] and contact[side]:
+                t_des = desired_foot_moment(
+                    shares[side], d_moment, zmp_ref, feet_xy[side], self.weight
+                )
+                t_meas = measured_foot_moment(meas[side], feet_xy[side])
+                err = t_meas - t_des
+                # roll about x: a moment +x on the foot yields +x rotation, likewise y.
+                rot += cfg.torque_gain * err * dt
+            np.clip(rot, -lim, lim, out=rot)
+        both = force_controlled["l"] and force_controlled["r"] and contact["l"] and contact["r"]
+        self.dz -= self.dz * (dt / cfg.force_tau)
+        if both:
+            df_des = (shares["l"] - shares["r"]) * self.weight
+            df_meas = meas["l"].fz - meas["r"].fz
+            self.dz += cfg.force_gain * (df_des - df_meas) * dt
+        self.dz = float(np.clip(self.dz, -cfg.max_foot_dz, cfg.max_foot_dz))
+        return FootOffsets(
+            rot_left=self.rot["l"].copy(),
+            rot_right=self.rot["r"].copy(),
+            dz_left=-0.5 * self.dz,
+            dz_right=0.5 * self.dz,
+        )

@@ -1,0 +1,213 @@
+"""Where the runs of a sweep execute: in-process, in a local process pool, or on Ray.
+
+An :class:`Executor` maps a picklable top-level function over items and yields
+``(item, result)`` pairs as each run finishes (not in item order). At most ``workers``
+items are in flight at once; items are taken from the iterable lazily. If the consumer
+stops early or a run raises, the runs not yet started are cancelled and the local
+pool's workers are stopped, so nothing keeps running in the background.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+from collections.abc import Callable, Iterable, Iterator
+from types import TracebackType
+from typing import Any, Protocol, TypeVar
+
+from eventwalk.config import ConfigError
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+EXECUTORS = ("local", "ray")
+RAY_MISSING = "ray is not installed: pip install 'eventwalk[ray]'"
+
+
+def _check_workers(workers: int) -> int:
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+        raise ConfigError(f"workers must be an integer >= 1, got {workers!r}")
+    return workers
+
+
+class Executor(Protocol):
+    """Runs ``fn(item)`` for each item, yielding ``(item, result)`` as each finishes."""
+
+    workers: int
+
+    def map_unordered(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]: ...
+
+    def close(self) -> None: ...
+
+
+class _ContextManager:
+    def close(self) -> None:
+        pass
+
+    def __enter__(self: Any) -> Any:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close()
+
+
+class SerialExecutor(_ContextManager):
+    """Runs every item in this process, one after the other, in item order."""
+
+    workers = 1
+
+    def map_unordered(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]:
+        for item in items:
+            yield item, fn(item)
+
+
+class LocalExecutor(_ContextManager):
+    """A local process pool (``spawn`` context) of ``workers`` processes.
+
+    The pool starts on first use and is kept for later calls (a sweep calls
+    :meth:`map_unordered` once per batch); :meth:`close` shuts it down.
+    """
+
+    def __init__(self, workers: int) -> None:
+        self.workers = _check_workers(workers)
+        self._pool: cf.ProcessPoolExecutor | None = None
+
+    def _get_pool(self) -> cf.ProcessPoolExecutor:
+        if self._pool is None:
+            ctx = multiprocessing.get_context("spawn")
+            self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+        return self._pool
+
+    def map_unordered(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]:
+        pool = self._get_pool()
+        source = iter(items)
+        pending: dict[cf.Future[R], T] = {}
+        finished = False
+        try:
+            for item in source:
+                pending[pool.submit(fn, item)] = item
+                if len(pending) >= self.workers:
+                    break
+            while pending:
+                done, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+                for fut in done:
+                    item = pending.pop(fut)
+                    result = fut.result()
+                    yield item, result
+                    nxt = next(source, _END)
+                    if nxt is not _END:
+                        pending[pool.submit(fn, nxt)] = nxt
+            finished = True
+        finally:
+            if not finished:
+                self._abort(pending)
+
+    def _abort(self, pending: dict[cf.Future[Any], Any]) -> None:
+        for fut in pending:
+            fut.cancel()
+        if any(not fut.done() for fut in pending) or self._broken():
+            self._terminate()
+
+    def _broken(self) -> bool:
+        return bool(self._pool is not None and getattr(self._pool, "_broken", False))
+
+    def _terminate(self) -> None:
+        """Stop the pool's worker processes now (runs in flight are abandoned)."""
+        pool, self._pool = self._pool, None
+        if pool is None:
+            return
+        procs = list((getattr(pool, "_processes", None) or {}).values())
+        for p in procs:
+            if p.is_alive():
+                p.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        for p in procs:
+            p.join(timeout=5.0)
+
+    def close(self) -> None:
+        pool, self._pool = self._pool, None
+        if pool is not None:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+_END: Any = object()
+
+
+def _ray_call(fn: Callable[[Any], Any], item: Any) -> Any:
+    return fn(item)
+
+
+class RayExecutor(_ContextManager):
+    """Runs on a Ray cluster (``address``; ``None`` starts a local one), ``workers`` at once.
+
+    The cluster's workers must be able to import ``eventwalk`` (installed on every node).
+    """
+
+    def __init__(self, address: str | None = None, workers: int = 1) -> None:
+        self.workers = _check_workers(workers)
+        try:
+            import ray
+        except ImportError:
+            raise ConfigError(RAY_MISSING) from None
+        self._ray: Any = ray
+        self.address = address
+        self._remote: Any = None
+        self._owns_ray = False
+
+    def _ensure(self) -> Any:
+        ray = self._ray
+        if self._remote is None:
+            if not ray.is_initialized():
+                ray.init(address=self.address, ignore_reinit_error=True)
+                self._owns_ray = True
+            self._remote = ray.remote(num_cpus=1)(_ray_call)
+        return self._remote
+
+    def map_unordered(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]:
+        ray = self._ray
+        remote = self._ensure()
+        source = iter(items)
+        pending: dict[Any, T] = {}
+        finished = False
+        try:
+            for item in source:
+                pending[remote.remote(fn, item)] = item
+                if len(pending) >= self.workers:
+                    break
+            while pending:
+                done, _ = ray.wait(list(pending), num_returns=1)
+                ref = done[0]
+                item = pending.pop(ref)
+                result: R = ray.get(ref)
+                yield item, result
+                nxt = next(source, _END)
+                if nxt is not _END:
+                    pending[remote.remote(fn, nxt)] = nxt
+            finished = True
+        finally:
+            if not finished:
+                for ref in pending:
+                    ray.cancel(ref, force=True)
+
+    def close(self) -> None:
+        if self._owns_ray and self._ray.is_initialized():
+            self._ray.shutdown()
+        self._owns_ray = False
+        self._remote = None
+
+
+def make_executor(name: str, workers: int = 1, address: str | None = None) -> Executor:
+    """``local`` (a process pool; in-process for ``workers == 1``) or ``ray``."""
+    _check_workers(workers)
+    if name == "local":
+        if address is not None:
+            raise ConfigError("an address applies to the ray executor only, not 'local'")
+        return SerialExecutor() if workers == 1 else LocalExecutor(workers)
+    if name == "ray":
+        return RayExecutor(address=address, workers=workers)
+    raise ConfigError(f"executor {name!r} is not one of {', '.join(EXECUTORS)}")

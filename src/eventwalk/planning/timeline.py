@@ -1,0 +1,474 @@
+"""The walking timeline: phase segments with their ZMP, feet, load and support height.
+
+Built from the footsteps (:mod:`~eventwalk.planning.footsteps`) and the gait timing
+(paper Fig. 3). Step ``k`` places foot ``s_k = footsteps[k].side`` at ``P_k``; its stance foot
+is the other one. For ``K`` footsteps the segments are, in order:
+
+====================  =============  ========================================================
+segment               duration       ZMP (method.md §4)
+====================  =============  ========================================================
+DSP, step 0           ``start_time``  between the feet -> heel point of the first stance foot
+SSP, step k           ``t_ssp``      heel point -> toe point of the stance foot
+DSP, step k (k >= 1)  ``t_dsp``      toe point of the old stance foot -> heel point of the new
+DSP, step K           ``t_dsp``      toe point of the last stance foot -> between the feet
+DSP, step K (stand)   ``stand_time`` between the feet (omitted if ``stand_time == 0``)
+====================  =============  ========================================================
+
+The load share (:mod:`~eventwalk.planning.load`) moves with the ZMP ramp in a DSP, from the
+foot being unloaded (``previous``) to the new stance foot (``stance``; ``'both'`` at the end).
+The swing foot follows :func:`~eventwalk.planning.swing_foot.swing_trajectory` over the SSP
+from its last foothold to ``P_k``; the other foot stands still.
+
+Support height ``z_s(t)`` (the upper body's height is ``z_s + cog_height``): starts at the
+standing feet's mean ground height and blends, rest-to-rest with the quintic smoothstep
+``q(s) = 10 s^3 - 15 s^4 + 6 s^5``, to the new stance foot's ground height over each whole
+step (from the DSP's start to the end of its SSP; over the final DSP and the standing at the
+end of the walk). On flat ground it is constant. The ZMP's height ``z_p`` is the ground height
+under the ZMP: interpolated with the ZMP between the two feet in a DSP.
+
+Editing, for the event phases (method.md §5): :meth:`Timeline.set_foothold` (the foothold
+actually reached; later footholds take over its height), :meth:`Timeline.shift_after` (delay
+everything after a time), :meth:`Timeline.override_zmp` (replace a segment's ZMP by any
+piecewise-linear function), :meth:`Timeline.stop_swing` (the impact phase's stop trajectory).
+Each segment keeps the time base of its own nominal motion (``ramp_t1``, the swing trajectory's
+duration): stretching a running segment holds the end of that motion, it never jumps.
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_right
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from eventwalk.config import GaitConfig
+from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps, other_side
+from eventwalk.planning.load import support_share_left
+from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory, swing_trajectory
+from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
+
+FloatArray = NDArray[np.float64]
+
+_ZERO2 = np.zeros(2)
+_ZERO2.setflags(write=False)
+
+
+def _frozen(a: ArrayLike) -> FloatArray:
+    out = np.array(a, dtype=np.float64)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(eq=False)
+class Segment:
+    """One phase segment of the timeline (mutable: the event phases edit it).
+
+    Attributes:
+        kind: ``"DSP"`` or ``"SSP"``.
+        t0, t1: start and end time [s].
+        step: the step it belongs to (``len(footsteps)`` for the final standing).
+        stance: SSP: the stance foot. DSP: the foot that takes the load (the stance foot of
+            the following SSP, ``'both'`` at the end of the walk).
+        previous: DSP: the foot that is unloaded (``'both'`` at the start). SSP: ``stance``.
+        swing: SSP: the swinging foot; DSP: ``None``.
+        ramp_t1: end of the segment's nominal ZMP and load ramps (``t1`` unless stretched).
+        zmp0, zmp1: nominal ZMP (x, y) at ``t0`` and ``ramp_t1``.
+        zp0, zp1: ground height under ``zmp0`` and ``zmp1``.
+        load0, load1: left load share at ``t0`` and ``ramp_t1``.
+        left, right: the feet's ground points at ``t0`` (the standing foot's for the whole
+            segment).
+        swing_traj: SSP: the swing foot trajectory, local time ``t - t0``.
+        height_from, height_to, blend_t1: DSP: the support-height blend started here, from
+            ``t0`` to ``blend_t1``.
+        zmp_override: replaces the nominal ZMP in this segment (absolute time).
+        swing_override: ``(t_start, trajectory)``: from ``t_start`` the swing foot follows
+            ``trajectory`` (local time ``t - t_start``) instead of ``swing_traj``.
+    """
+
+    kind: str
+    t0: float
+    t1: float
+    step: int
+    ramp_t1: float
+    blend_t1: float = 0.0
+    stance: str = "both"
+    previous: str = "both"
+    swing: str | None = None
+    zmp0: FloatArray = field(default_factory=lambda: _ZERO2)
+    zmp1: FloatArray = field(default_factory=lambda: _ZERO2)
+    dzmp: FloatArray = field(default_factory=lambda: _ZERO2)
+    zp0: float = 0.0
+    zp1: float = 0.0
+    load0: float = 0.5
+    load1: float = 0.5
+    left: FloatArray = field(default_factory=lambda: _frozen(np.zeros(3)))
+    right: FloatArray = field(default_factory=lambda: _frozen(np.zeros(3)))
+    swing_traj: PiecewiseQuintic | None = None
+    height_from: float = 0.0
+    height_to: float = 0.0
+    zmp_override: PiecewiseLinear | None = None
+    swing_override: tuple[float, PiecewiseQuintic] | None = None
+
+    @property
+    def duration(self) -> float:
+        return self.t1 - self.t0
+
+    @property
+    def support(self) -> str:
+        """``"both"`` in a DSP, the stance side in an SSP."""
+        return "both" if self.kind == "DSP" else self.stance
+
+    def ramp(self, t: float) -> float:
+        """Progress of the nominal ramps at ``t``, in [0, 1]."""
+        d = self.ramp_t1 - self.t0
+        if d <= 0.0:
+            return 1.0
+        s = (t - self.t0) / d
+        return 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
+
+    def swing_at(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """The swing foot's position, velocity, acceleration at ``t`` (SSP only)."""
+        ov = self.swing_override
+        if ov is not None and t >= ov[0]:
+            return ov[1].eval_scalar(t - ov[0])
+        if self.swing_traj is None:
+            raise ValueError(f"no swing foot in a {self.kind}")
+        return self.swing_traj.eval_scalar(t - self.t0)
+
+
+@dataclass(frozen=True)
+class References:
+    """The timeline's references at ``m`` times (from :meth:`Timeline.evaluate`).
+
+    ``feet_*`` have shape ``(2, m, 3)``, foot 0 the left, 1 the right (ground points).
+    """
+
+    t: FloatArray
+    zmp: FloatArray
+    zmp_height: FloatArray
+    feet_pos: FloatArray
+    feet_vel: FloatArray
+    feet_acc: FloatArray
+    support_height: FloatArray
+    support_height_acc: FloatArray
+    load_left: FloatArray
+
+
+def _smoothstep(s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """``q = 10 s^3 - 15 s^4 + 6 s^5`` and its first two derivatives, ``s`` clipped to [0,1]."""
+    inside = (s > 0.0) & (s < 1.0)
+    s = np.clip(s, 0.0, 1.0)
+    s2 = s * s
+    q = s2 * s * (10.0 - 15.0 * s + 6.0 * s2)
+    dq = np.where(inside, 30.0 * s2 * (1.0 - s) ** 2, 0.0)
+    ddq = np.where(inside, 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s), 0.0)
+    return q, dq, ddq
+
+
+class Timeline:
+    """Phase segments of a walk (module doc), built from footsteps and the gait timing."""
+
+    def __init__(
+        self,
+        gait: GaitConfig,
+        footsteps: Sequence[Footstep],
+        left0: ArrayLike,
+        right0: ArrayLike,
+        t_start: float = 0.0,
+    ) -> None:
+        check_footsteps(footsteps)
+        self.gait = gait
+        self.footsteps: list[Footstep] = list(footsteps)
+        self.left0 = as_point(left0, "left0")
+        self.right0 = as_point(right0, "right0")
+        self.base_height = 0.5 * float(self.left0[2] + self.right0[2])
+        self.segments: list[Segment] = []
+        self._build_times(float(t_start))
+        self._assign_geometry()
+
+    # ------------------------------------------------------------------ construction
+    def _build_times(self, t: float) -> None:
+        g = self.gait
+        n = len(self.footsteps)
+        segs: list[Segment] = []
+
+        def add(kind: str, dur: float, step: int) -> None:
+            t0 = segs[-1].t1 if segs else t
+            segs.append(Segment(kind=kind, t0=t0, t1=t0 + dur, step=step, ramp_t1=t0 + dur))
+
+        for k in range(n):
+            add("DSP", g.start_time if k == 0 else g.t_dsp, k)
+            add("SSP", g.t_ssp, k)
+            segs[-2].blend_t1 = segs[-1].t1
+        add("DSP", g.t_dsp, n)
+        if g.stand_time > 0.0:
+            add("DSP", g.stand_time, n)
+        segs[2 * n].blend_t1 = segs[-1].t1
+        self.segments = segs
+        self._reindex()
+
+    def _reindex(self) -> None:
+        self._starts = [s.t0 for s in self.segments]
+        self._blends = [
+            (s.t0, s.blend_t1, s.height_to - s.height_from)
+            for s in self.segments
+            if s.kind == "DSP" and s.height_to != s.height_from and s.blend_t1 > s.t0
+        ]
+
+    def _assign_geometry(self) -> None:
+        """(Re)derive the ZMP, feet, load and heights of every segment from the footsteps.
+
+        Times, ``ramp_t1``/``blend_t1`` and the overrides are kept.
+        """
+        g = self.gait
+        fs = self.footsteps
+        n = len(fs)
+        pos = {"l": self.left0, "r": self.right0}
+        prev_zmp = between_feet(self.left0, self.right0)
+        prev_zp = self.base_height
+        prev_support = "both"
+        height = self.base_height
+        for seg in self.segments:
+            seg.left, seg.right = pos["l"], pos["r"]
+            if seg.kind == "SSP":
+                swing = fs[seg.step].side
+                stance = other_side(swing)
+                heel, toe = stance_zmp(pos[stance], stance, g)
+                seg.stance = seg.previous = stance
+                seg.swing = swing
+                seg.zmp0, seg.zmp1 = _frozen(heel), _frozen(toe)
+                seg.zp0 = seg.zp1 = float(pos[stance][2])
+                seg.load0 = seg.load1 = support_share_left(stance)
+                seg.swing_traj = swing_trajectory(
+                    pos[swing], fs[seg.step].pos, seg.ramp_t1 - seg.t0, g.swing_height
+                )
+                pos[swing] = fs[seg.step].pos
+                prev_zmp, prev_zp, prev_support = toe, seg.zp0, stance
+                seg.height_from = seg.height_to = height
+            else:
+                if seg.step < n:
+                    stance = other_side(fs[seg.step].side)
+                    target = stance_zmp(pos[stance], stance, g)[0]
+                    zp_target = float(pos[stance][2])
+                else:
+                    stance = "both"
+                    target = between_feet(pos["l"], pos["r"])
+                    zp_target = 0.5 * float(pos["l"][2] + pos["r"][2])
+                seg.stance, seg.previous, seg.swing = stance, prev_support, None
+                seg.zmp0, seg.zmp1 = _frozen(prev_zmp), _frozen(target)
+                seg.zp0, seg.zp1 = prev_zp, zp_target
+                seg.load0 = support_share_left(prev_support)
+                seg.load1 = support_share_left(stance)
+                seg.swing_traj = None
+                seg.height_from, seg.height_to = height, zp_target
+                height = zp_target
+                prev_zmp, prev_zp, prev_support = target, zp_target, stance
+            seg.dzmp = _frozen(seg.zmp1 - seg.zmp0)
+        self._reindex()
+
+    # ------------------------------------------------------------------ queries
+    @property
+    def t_start(self) -> float:
+        return self.segments[0].t0
+
+    @property
+    def t_end(self) -> float:
+        return self.segments[-1].t1
+
+    @property
+    def n_steps(self) -> int:
+        """Number of footsteps (the final standing segments carry this step number)."""
+        return len(self.footsteps)
+
+    def index_at(self, t: float) -> int:
+        """Index of the segment containing ``t`` (``t0 <= t < t1``; clamped to the ends)."""
+        i = bisect_right(self._starts, t) - 1
+        return 0 if i < 0 else i
+
+    def segment_at(self, t: float) -> Segment:
+        return self.segments[self.index_at(t)]
+
+    def step_start(self, step: int) -> float:
+        """Start of step ``step`` (its DSP)."""
+        for seg in self.segments:
+            if seg.step == step:
+                return seg.t0
+        raise ValueError(f"no step {step}")
+
+    def step_end(self, step: int) -> float:
+        """End of step ``step`` (its SSP; the walk's end for the final standing)."""
+        end = None
+        for seg in self.segments:
+            if seg.step == step:
+                end = seg.t1
+        if end is None:
+            raise ValueError(f"no step {step}")
+        return end
+
+    def support_height(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """``z_s``, ``zd_s``, ``zdd_s`` at ``t`` (module doc), shape of ``t``."""
+        ta = np.asarray(t, dtype=np.float64)
+        z = np.full(ta.shape, self.base_height)
+        zd = np.zeros(ta.shape)
+        zdd = np.zeros(ta.shape)
+        for t0, t1, dz in self._blends:
+            d = t1 - t0
+            q, dq, ddq = _smoothstep((ta - t0) / d)
+            z = z + dz * q
+            zd = zd + (dz / d) * dq
+            zdd = zdd + (dz / (d * d)) * ddq
+        return z, zd, zdd
+
+    def support_height_scalar(self, t: float) -> tuple[float, float, float]:
+        """Fast scalar :meth:`support_height`."""
+        z = self.base_height
+        zd = zdd = 0.0
+        for t0, t1, dz in self._blends:
+            if t <= t0:
+                continue
+            d = t1 - t0
+            if t >= t1:
+                z += dz
+                continue
+            s = (t - t0) / d
+            s2 = s * s
+            z += dz * s2 * s * (10.0 - 15.0 * s + 6.0 * s2)
+            zd += dz / d * 30.0 * s2 * (1.0 - s) ** 2
+            zdd += dz / (d * d) * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s)
+        return z, zd, zdd
+
+    def evaluate(self, t: ArrayLike) -> References:
+        """All references at the increasing times ``t`` (m,), vectorized per segment."""
+        ts = np.asarray(t, dtype=np.float64).reshape(-1)
+        m = ts.size
+        zmp = np.empty((m, 2))
+        zmp_h = np.empty(m)
+        load = np.empty(m)
+        feet_pos = np.empty((2, m, 3))
+        feet_vel = np.zeros((2, m, 3))
+        feet_acc = np.zeros((2, m, 3))
+        segs = self.segments
+        last = len(segs) - 1
+        i = self.index_at(float(ts[0])) if m else last + 1
+        lo = 0
+        while lo < m and i <= last:
+            seg = segs[i]
+            hi = m if i == last else int(np.searchsorted(ts, seg.t1, side="left"))
+            if hi > lo:
+                tt = ts[lo:hi]
+                d = seg.ramp_t1 - seg.t0
+                s = np.clip((tt - seg.t0) / d, 0.0, 1.0) if d > 0 else np.ones(hi - lo)
+                if seg.zmp_override is not None:
+                    zmp[lo:hi] = seg.zmp_override.eval(tt)
+                else:
+                    zmp[lo:hi] = seg.zmp0 + s[:, None] * seg.dzmp
+                zmp_h[lo:hi] = seg.zp0 + s * (seg.zp1 - seg.zp0)
+                load[lo:hi] = seg.load0 + s * (seg.load1 - seg.load0)
+                feet_pos[0, lo:hi] = seg.left
+                feet_pos[1, lo:hi] = seg.right
+                if seg.kind == "SSP" and seg.swing_traj is not None:
+                    f = 0 if seg.swing == "l" else 1
+                    ov = seg.swing_override
+                    cut = hi if ov is None else lo + int(np.searchsorted(tt, ov[0], side="left"))
+                    if cut > lo:
+                        p, v, a = seg.swing_traj.eval(ts[lo:cut] - seg.t0)
+                        feet_pos[f, lo:cut], feet_vel[f, lo:cut], feet_acc[f, lo:cut] = p, v, a
+                    if ov is not None and hi > cut:
+                        p, v, a = ov[1].eval(ts[cut:hi] - ov[0])
+                        feet_pos[f, cut:hi], feet_vel[f, cut:hi], feet_acc[f, cut:hi] = p, v, a
+            lo = hi
+            i += 1
+        zs, _, zsdd = self.support_height(ts)
+        return References(ts, zmp, zmp_h, feet_pos, feet_vel, feet_acc, zs, zsdd, load)
+
+    def zmp_reference(self) -> PiecewiseLinear:
+        """The nominal ZMP of the whole walk as one :class:`PiecewiseLinear` (no overrides)."""
+        times: list[float] = []
+        values: list[FloatArray] = []
+        for seg in self.segments:
+            times += [seg.t0, seg.ramp_t1]
+            values += [seg.zmp0, seg.zmp1]
+            if seg.ramp_t1 < seg.t1:
+                times.append(seg.t1)
+                values.append(seg.zmp1)
+        return PiecewiseLinear(times, np.array(values))
+
+    # ------------------------------------------------------------------ editing
+    def set_foothold(self, step: int, pos: ArrayLike) -> None:
+        """Replace foothold ``step`` (e.g. where the foot actually touched down).
+
+        Every later foothold takes over its ground height (its x, y are kept). The geometry of
+        all segments is re-derived; times and overrides are kept. A swing in progress towards
+        this foothold without a swing override would jump: stop it first (:meth:`stop_swing`).
+        """
+        p = as_point(pos, "foothold")
+        if not 0 <= step < len(self.footsteps):
+            raise ValueError(f"no step {step}")
+        self.footsteps[step] = self.footsteps[step].with_pos(p)
+        for j in range(step + 1, len(self.footsteps)):
+            q = self.footsteps[j].pos.copy()
+            q[2] = p[2]
+            self.footsteps[j] = self.footsteps[j].with_pos(q)
+        self._assign_geometry()
+
+    def shift_after(self, t: float, dt: float) -> None:
+        """Move every segment boundary at or after ``t`` by ``dt``.
+
+        Segments starting at or after ``t`` move as a whole (with their nominal motions and
+        overrides). The segment running at ``t`` is stretched (or shortened, ``dt < 0``): its
+        nominal ramps and swing keep their time base, so after their original end they hold
+        (stretching is continuous; shortening cuts the ramp short, so override the ZMP then).
+
+        Raises:
+            ValueError: a segment would get a negative duration or end before ``t``.
+        """
+        new = []
+        for seg in self.segments:
+            t0, t1 = seg.t0, seg.t1
+            if t0 >= t:
+                t0, t1 = t0 + dt, t1 + dt
+            elif t1 >= t:
+                t1 = t1 + dt
+                if t1 < t:
+                    raise ValueError(f"shift by {dt} would end segment {seg.kind} before {t}")
+            if t1 < t0:
+                raise ValueError(f"shift by {dt} gives a negative duration")
+            new.append((t0, t1))
+        for seg, (t0, t1) in zip(self.segments, new, strict=True):
+            if seg.t0 >= t:
+                seg.ramp_t1 += dt
+                seg.blend_t1 += dt
+                if seg.zmp_override is not None:
+                    seg.zmp_override = seg.zmp_override.shifted(dt)
+                if seg.swing_override is not None:
+                    seg.swing_override = (seg.swing_override[0] + dt, seg.swing_override[1])
+            seg.t0, seg.t1 = t0, t1
+        self._reindex()
+
+    def override_zmp(self, t: float, zmp: PiecewiseLinear | None) -> Segment:
+        """Let the segment running at ``t`` follow ``zmp`` (absolute time; ``None``: nominal).
+
+        E.g. the glide phase's ``x_p = min(h_g t + c_g, x_B)`` (eq. 4) or the shortened DSP's
+        ramp to the new foot (eq. 5). Returns the segment.
+        """
+        seg = self.segment_at(t)
+        if zmp is not None and zmp.dim != 2:
+            raise ValueError(f"the ZMP override must have 2 components, got {zmp.dim}")
+        seg.zmp_override = zmp
+        return seg
+
+    def stop_swing(self, t: float, duration: float, end: ArrayLike | None = None) -> PiecewiseQuintic:
+        """Stop the swing foot from its state at ``t`` to rest in ``duration`` (paper eq. 2).
+
+        The stop trajectory (:func:`~eventwalk.planning.swing_foot.stop_trajectory`) replaces
+        the swing for the rest of the segment; ``end`` defaults to the least-jerk end point.
+        """
+        seg = self.segment_at(t)
+        if seg.kind != "SSP":
+            raise ValueError(f"no swing foot to stop at t = {t} ({seg.kind})")
+        p, v, a = seg.swing_at(t)
+        traj = stop_trajectory(p, v, a, duration, end)
+        seg.swing_override = (t, traj)
+        return traj

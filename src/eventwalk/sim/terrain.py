@@ -1,0 +1,334 @@
+"""The terrains of the experiments (method.md §8): flat ground, the platform, the obstacle.
+
+A :class:`Terrain` is the ground plane ``z = 0`` plus a set of axis-aligned boxes
+(:class:`~eventwalk.sim.terrain_types.Box`). The robot starts standing at ``x = 0, y = 0``
+facing ``+x``; :attr:`Terrain.start_height` is the surface it stands on.
+
+Geometry of the built-in terrains
+---------------------------------
+With the default gait (steps of 0.3 m, the start step half as long) the ankle footholds are
+at ``x = 0, 0.15, 0.45, 0.75, 1.05, 1.35, 1.65, 1.95, ...``. The sole extends
+``SOLE_FRONT = 0.15`` m ahead of and ``SOLE_BACK = 0.07`` m behind the ankle, so a foothold
+at ``x`` covers ``[x - 0.07, x + 0.15]``.
+
+* :func:`platform`: a box with its top at ``z = height`` spanning ``x`` in
+  ``[-1.0, edge]`` and ``y`` in ``[-0.6, 0.6]``, then the ground plane. The default edge
+  ``DEFAULT_EDGE = 0.94`` lies in the middle of the gap between the foothold at 0.75 (toe
+  at 0.90, fully on the platform) and the one at 1.05 (heel at 0.98, fully below), 4 cm
+  from each: the third full step lands 0.3 m ahead of the last one on the platform, at the
+  ground a height ``height`` below the planned one (the paper's late contact).
+* :func:`obstacle`: the platform, then a low box on the ground (default 3 cm high) at
+  ``x`` in ``DEFAULT_OBSTACLE_X = (1.54, 1.84)``, across the whole width: the foothold at
+  1.65 (two steps after the drop, sole ``[1.58, 1.80]``) lands fully on it, 4 cm from
+  each of its ends, while its neighbours at 1.35 (toe 1.50) and 1.95 (heel 1.88) stay on
+  the ground, 4 cm clear of it (late contact at 1.05, then an early contact at 1.65:
+  paper Fig. 10-11).
+
+Terrain files (TOML, see :func:`load_toml`)::
+
+    name = "steps"              # optional, the file's stem otherwise
+    [[box]]
+    min = [-1.0, -0.6, 0.0]     # one corner [m]
+    max = [1.05, 0.6, 0.05]     # the opposite corner [m]
+    friction = 1.0              # optional, in (0, 5]
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from eventwalk.config import ConfigError
+from eventwalk.robot.params import RobotParams
+from eventwalk.sim.terrain_types import Box
+
+_ROBOT = RobotParams()
+SOLE_BACK: float = _ROBOT.heel_back
+"""Sole behind the ankle [m] (0.07 with Lola's parameters)."""
+SOLE_FRONT: float = _ROBOT.sole_length - _ROBOT.heel_back
+"""Sole ahead of the ankle [m] (0.15 with Lola's parameters)."""
+
+DEFAULT_EDGE = 0.94
+"""Platform edge [m]: between the footholds at 0.75 (toe 0.90) and 1.05 (heel 0.98)."""
+PLATFORM_BACK = -1.0
+"""Platform's back end [m]."""
+PLATFORM_HALF_WIDTH = 0.6
+"""Platform (and obstacle) half width in ``y`` [m]."""
+DEFAULT_OBSTACLE_HEIGHT = 0.03
+"""Height of the unexpected obstacle [m]."""
+DEFAULT_OBSTACLE_X = (1.54, 1.84)
+"""Obstacle's extent in ``x`` [m]: the foothold at 1.65 (sole 1.58 to 1.80) lands on it."""
+
+CLI_MAX_HEIGHT = 0.3
+"""Largest platform height accepted by :func:`parse_terrain` (``--height``) [m]."""
+MAX_BOX_SIZE = 100.0
+"""Largest box edge accepted from a terrain file [m]."""
+MAX_FRICTION = 5.0
+"""Largest friction coefficient accepted from a terrain file."""
+
+_TOP_KEYS = ("box", "name")
+_BOX_KEYS = ("min", "max", "friction")
+_AXES = "xyz"
+
+
+class TerrainError(ConfigError):
+    """A bad terrain file or terrain specification (one-line message).
+
+    A :class:`ValueError` (through :class:`~eventwalk.config.ConfigError`).
+    """
+
+
+def _surface(boxes: tuple[Box, ...], x: float, y: float) -> float:
+    top = 0.0
+    for b in boxes:
+        if b.min[0] <= x <= b.max[0] and b.min[1] <= y <= b.max[1]:
+            top = max(top, float(b.max[2]))
+    return top
+
+
+@dataclass(frozen=True)
+class Terrain:
+    """The ground plane ``z = 0`` plus axis-aligned boxes."""
+
+    name: str
+    boxes: tuple[Box, ...] = ()
+    start_height: float = field(init=False)
+    """The highest surface at ``x = 0, y = 0`` (where the robot starts) [m]."""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "boxes", tuple(self.boxes))
+        object.__setattr__(self, "start_height", _surface(self.boxes, 0.0, 0.0))
+
+    def surface_height(self, x: float, y: float) -> float:
+        """The highest surface at ``(x, y)`` (the ground plane is 0) [m]."""
+        return _surface(self.boxes, x, y)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "start_height": self.start_height,
+            "boxes": [
+                {
+                    "min": [float(v) for v in b.min],
+                    "max": [float(v) for v in b.max],
+                    "friction": float(b.friction),
+                }
+                for b in self.boxes
+            ],
+        }
+
+    def digest(self) -> str:
+        """A stable hash of the boxes (corners and friction; not the name), for cache keys."""
+        text = json.dumps(self.to_dict()["boxes"], sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def surface_height(terrain: Terrain, x: float, y: float) -> float:
+    """The highest surface of ``terrain`` at ``(x, y)`` (the ground plane is 0) [m]."""
+    return terrain.surface_height(x, y)
+
+
+def _check_number(name: str, value: float, lo: float, hi: float, lo_open: bool = False) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise TerrainError(f"{name} must be a number, got {value!r}")
+    v = float(value)
+    bad_lo = v <= lo if lo_open else v < lo
+    if not math.isfinite(v) or bad_lo or v > hi:
+        left = "(" if lo_open else "["
+        raise TerrainError(f"{name} = {value!r} is out of range {left}{lo:g}, {hi:g}]")
+    return v
+
+
+def flat() -> Terrain:
+    """The ground plane alone."""
+    return Terrain("flat", ())
+
+
+def _platform_box(height: float, edge: float) -> Box:
+    w = PLATFORM_HALF_WIDTH
+    return Box((PLATFORM_BACK, -w, 0.0), (edge, w, height))
+
+
+def platform(height: float, length_ahead: float = DEFAULT_EDGE) -> Terrain:
+    """A platform of ``height`` whose edge is ``length_ahead`` ahead of the start point.
+
+    The robot starts at ``x = 0, y = 0`` on the platform (top at ``z = height``, ``x`` from
+    -1.0 to ``length_ahead``, ``y`` from -0.6 to 0.6); beyond the edge is the ground plane.
+    ``height`` 0 gives :func:`flat`. See the module docstring for the default edge.
+    """
+    height = _check_number("platform height", height, 0.0, 1.0)
+    length_ahead = _check_number("platform edge", length_ahead, 0.0, MAX_BOX_SIZE, lo_open=True)
+    if height == 0.0:
+        return flat()
+    return Terrain("platform", (_platform_box(height, length_ahead),))
+
+
+def obstacle(
+    height: float,
+    obstacle_height: float = DEFAULT_OBSTACLE_HEIGHT,
+    edge: float = DEFAULT_EDGE,
+    obstacle_x: tuple[float, float] = DEFAULT_OBSTACLE_X,
+) -> Terrain:
+    """The platform (``height``, ``edge``), then an obstacle box on the ground.
+
+    The obstacle is ``obstacle_height`` high, spans ``x`` in ``obstacle_x`` and the whole
+    width; by default the foothold two steps after the drop lands fully on it (module
+    docstring). ``height`` 0 gives flat ground with the obstacle.
+    """
+    height = _check_number("platform height", height, 0.0, 1.0)
+    edge = _check_number("platform edge", edge, 0.0, MAX_BOX_SIZE, lo_open=True)
+    obstacle_height = _check_number("obstacle height", obstacle_height, 0.0, 1.0, lo_open=True)
+    x0 = _check_number("obstacle start x", obstacle_x[0], -MAX_BOX_SIZE, MAX_BOX_SIZE)
+    x1 = _check_number("obstacle end x", obstacle_x[1], -MAX_BOX_SIZE, MAX_BOX_SIZE)
+    if not edge < x0 < x1:
+        raise TerrainError(
+            f"the obstacle x = ({x0:g}, {x1:g}) must lie beyond the platform edge {edge:g} "
+            "with start < end"
+        )
+    w = PLATFORM_HALF_WIDTH
+    boxes = [] if height == 0.0 else [_platform_box(height, edge)]
+    boxes.append(Box((x0, -w, 0.0), (x1, w, obstacle_height)))
+    return Terrain("obstacle", tuple(boxes))
+
+
+# -- terrain files -----------------------------------------------------------------------
+
+_LINE_RE = re.compile(r"\(at line (\d+), column (\d+)\)")
+
+
+def _is_number(v: object) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _parse_box(where: str, raw: object) -> Box:
+    if not isinstance(raw, dict):
+        raise TerrainError(f"{where}: must be a table with keys {', '.join(_BOX_KEYS)}")
+    for key in raw:
+        if key not in _BOX_KEYS:
+            raise TerrainError(f"{where}: unknown key {key!r} (allowed: {', '.join(_BOX_KEYS)})")
+    corners: dict[str, tuple[float, float, float]] = {}
+    for key in ("min", "max"):
+        if key not in raw:
+            raise TerrainError(f"{where}: missing {key!r} (a list of 3 numbers)")
+        value = raw[key]
+        if not isinstance(value, list) or len(value) != 3:
+            raise TerrainError(f"{where}: {key!r} must be a list of 3 numbers, got {value!r}")
+        for i, v in enumerate(value):
+            if not _is_number(v):
+                raise TerrainError(
+                    f"{where}: {key!r}[{i}] ({_AXES[i]}) must be a number, got {v!r}"
+                )
+            if not math.isfinite(v):
+                raise TerrainError(f"{where}: {key!r}[{i}] ({_AXES[i]}) must be finite, got {v!r}")
+        corners[key] = (float(value[0]), float(value[1]), float(value[2]))
+    lo, hi = corners["min"], corners["max"]
+    for i, axis in enumerate(_AXES):
+        if not lo[i] < hi[i]:
+            raise TerrainError(
+                f"{where}: min {axis} ({lo[i]:g}) must be below max {axis} ({hi[i]:g})"
+            )
+        if hi[i] - lo[i] > MAX_BOX_SIZE:
+            raise TerrainError(
+                f"{where}: size in {axis} ({hi[i] - lo[i]:g} m) is larger than {MAX_BOX_SIZE:g} m"
+            )
+        if max(abs(lo[i]), abs(hi[i])) > 10 * MAX_BOX_SIZE:
+            raise TerrainError(
+                f"{where}: {axis} extent [{lo[i]:g}, {hi[i]:g}] lies more than "
+                f"{10 * MAX_BOX_SIZE:g} m from the origin"
+            )
+    if lo[2] < 0.0:
+        raise TerrainError(f"{where}: min z ({lo[2]:g}) is below the ground plane z = 0")
+    friction = raw.get("friction", 1.0)
+    if not _is_number(friction):
+        raise TerrainError(f"{where}: 'friction' must be a number, got {friction!r}")
+    if not (math.isfinite(friction) and 0.0 < friction <= MAX_FRICTION):
+        raise TerrainError(
+            f"{where}: 'friction' = {friction!r} is out of range (0, {MAX_FRICTION:g}]"
+        )
+    return Box(lo, hi, float(friction))
+
+
+def load_toml(path: str | Path) -> Terrain:
+    """Read a terrain file (format in the module docstring); :class:`TerrainError` if bad."""
+    p = Path(path)
+    head = f"terrain file {p}"
+    try:
+        data = p.read_bytes()
+    except FileNotFoundError:
+        raise TerrainError(f"{head}: not found") from None
+    except OSError as e:
+        raise TerrainError(f"{head}: cannot read: {e.strerror or e}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise TerrainError(f"{head}: not UTF-8 text (byte {e.start})") from None
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        msg = str(e)
+        m = _LINE_RE.search(msg)
+        if m:
+            detail = _LINE_RE.sub("", msg).strip()
+            raise TerrainError(
+                f"{head}: TOML syntax error at line {m.group(1)}, column {m.group(2)}: {detail}"
+            ) from None
+        if "(at end of document)" in msg:
+            detail = msg.replace("(at end of document)", "").strip()
+            last = max(1, len(text.splitlines()))
+            raise TerrainError(
+                f"{head}: TOML syntax error at line {last} (end of file): {detail}"
+            ) from None
+        raise TerrainError(f"{head}: TOML syntax error: {msg}") from None
+    for key in doc:
+        if key not in _TOP_KEYS:
+            raise TerrainError(
+                f"{head}: unknown top-level key {key!r} (allowed: {', '.join(_TOP_KEYS)})"
+            )
+    name = doc.get("name", p.stem)
+    if not isinstance(name, str) or not name:
+        raise TerrainError(f"{head}: 'name' must be a non-empty string, got {name!r}")
+    raw_boxes = doc.get("box")
+    if raw_boxes is None:
+        raise TerrainError(f"{head}: no boxes (add at least one [[box]] table)")
+    if not isinstance(raw_boxes, list):
+        raise TerrainError(f"{head}: 'box' must be an array of tables ([[box]]), got {raw_boxes!r}")
+    if not raw_boxes:
+        raise TerrainError(f"{head}: no boxes (add at least one [[box]] table)")
+    boxes = tuple(_parse_box(f"{head}: box {i}", b) for i, b in enumerate(raw_boxes, start=1))
+    return Terrain(name, boxes)
+
+
+def parse_terrain(spec: str, height: float | None = None) -> Terrain:
+    """The CLI's ``--terrain`` value: ``flat``, ``platform``, ``obstacle`` or a ``.toml`` path.
+
+    ``platform`` and ``obstacle`` need ``height`` (``--height``, in [0, 0.3] m). ``flat``
+    and a terrain file take no height (``None`` or 0).
+    """
+    kind = spec.strip()
+    if kind in ("platform", "obstacle"):
+        if height is None:
+            raise TerrainError(
+                f"--terrain {kind} needs --height (the platform height in metres, "
+                f"in [0, {CLI_MAX_HEIGHT:g}])"
+            )
+        if isinstance(height, bool) or not isinstance(height, (int, float)):
+            raise TerrainError(f"--height must be a number in metres, got {height!r}")
+        if not (math.isfinite(height) and 0.0 <= height <= CLI_MAX_HEIGHT):
+            raise TerrainError(
+                f"--height = {height!r} is out of range [0, {CLI_MAX_HEIGHT:g}] (metres)"
+            )
+        return platform(height) if kind == "platform" else obstacle(height)
+    is_file = kind.lower().endswith(".toml")
+    if kind == "flat" or is_file:
+        if height is not None and height != 0:
+            raise TerrainError(f"--height applies to --terrain platform or obstacle, not {kind!r}")
+        return flat() if kind == "flat" else load_toml(kind)
+    raise TerrainError(
+        f"unknown terrain {spec!r}: expected flat, platform, obstacle or a .toml file"
+    )

@@ -1,0 +1,66 @@
+"""The one terrain primitive the model builder understands: an axis-aligned static box.
+
+:mod:`eventwalk.sim.terrain` builds scenarios (platforms, drops, obstacles) as tuples of
+:class:`Box`; :func:`eventwalk.robot.model.build_mjcf` adds each as a static box geom to the
+world, next to the ground plane ``z = 0`` that is always there.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+Vec3 = tuple[float, float, float]
+
+
+def _vec3(value: Sequence[float], name: str) -> Vec3:
+    try:
+        vals = tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(f"Box.{name} must be 3 numbers, got {value!r}") from None
+    if len(vals) != 3 or not all(math.isfinite(v) for v in vals):
+        raise ValueError(f"Box.{name} must be 3 finite numbers, got {value!r}")
+    return (vals[0], vals[1], vals[2])
+
+
+@dataclass(frozen=True)
+class Box:
+    """An axis-aligned box from corner ``min`` to corner ``max`` (world frame) [m], static.
+
+    ``friction`` is the sliding friction coefficient of contacts with this box: the terrain's
+    value is the one used (the world geoms have the higher contact priority, see
+    :func:`eventwalk.robot.model.build_mjcf`). Any 3-sequence is accepted for the corners and
+    stored as a tuple of floats, so boxes compare and hash by value.
+    """
+
+    min: Vec3
+    max: Vec3
+    friction: float = 1.0
+
+    def __post_init__(self) -> None:
+        lo = _vec3(self.min, "min")
+        hi = _vec3(self.max, "max")
+        if not all(h > lo_ for lo_, h in zip(lo, hi, strict=True)):
+            raise ValueError(f"Box.max must exceed Box.min on every axis, got {lo} / {hi}")
+        f = float(self.friction)
+        if not (math.isfinite(f) and f > 0.0):
+            raise ValueError(f"Box.friction must be a positive number, got {self.friction!r}")
+        object.__setattr__(self, "min", lo)
+        object.__setattr__(self, "max", hi)
+        object.__setattr__(self, "friction", f)
+
+    @property
+    def center(self) -> Vec3:
+        lo, hi = self.min, self.max
+        return (0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]), 0.5 * (lo[2] + hi[2]))
+
+    @property
+    def half_size(self) -> Vec3:
+        lo, hi = self.min, self.max
+        return (0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1]), 0.5 * (hi[2] - lo[2]))
+
+    @property
+    def top(self) -> float:
+        """Height of the top face [m]."""
+        return self.max[2]

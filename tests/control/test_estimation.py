@@ -1,0 +1,262 @@
+"""Measured ZMP and the state estimator: hand-computed loads, synthetic records, and the
+MuJoCo model's own contact forces."""
+
+from __future__ import annotations
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from eventwalk.control import ik
+from eventwalk.control.estimation import (
+    StateEstimator,
+    compensate_foot_mass,
+    foot_cop,
+    zmp_from_wrenches,
+)
+from eventwalk.control.kinematics import matrix_to_quat, rot_y, rpy_to_matrix
+from eventwalk.records import SensorRecord, Wrench
+from eventwalk.robot.model import compile_model, joint_slice, sensor_slices, standing_pose
+from eventwalk.robot.params import JOINT_NAMES, RobotParams
+
+P = RobotParams()
+I3 = np.eye(3)
+
+
+def W(f: tuple[float, float, float], t: tuple[float, float, float]) -> Wrench:
+    return Wrench(force=np.array(f, dtype=float), torque=np.array(t, dtype=float))
+
+
+# --- zmp_from_wrenches / foot_cop -----------------------------------------------------
+# Hand-computed loads: a ground force F at the point c, read by a sensor at p_s:
+# torque about p_s = (c - p_s) x F.
+
+
+def test_vertical_load_on_one_flat_foot() -> None:
+    # p_s = (0.10, 0.20, 0.05), c = (0.13, 0.19, 0): r = (0.03, -0.01, -0.05), F = 500 N up
+    # tau = (r_y F, -r_x F, 0) = (-5, -15, 0)
+    ps, w = (0.10, 0.20, 0.05), W((0, 0, 500), (-5, -15, 0))
+    cop, fz = foot_cop(ps, I3, w, 0.0)
+    np.testing.assert_allclose(cop, (0.13, 0.19), atol=1e-12)
+    assert fz == pytest.approx(500.0)
+    zmp, fz = zmp_from_wrenches(ps, I3, w, (0, -0.2, 0.05), I3, W((0, 0, 0), (0, 0, 0)), 0.0)
+    np.testing.assert_allclose(zmp, (0.13, 0.19), atol=1e-12)
+    assert fz == pytest.approx(500.0)
+
+
+def test_load_with_shear_force() -> None:
+    # same points, F = (50, -20, 500): tau = r x F = (-6, -17.5, -0.1)
+    cop, _ = foot_cop((0.10, 0.20, 0.05), I3, W((50, -20, 500), (-6, -17.5, -0.1)), 0.0)
+    np.testing.assert_allclose(cop, (0.13, 0.19), atol=1e-12)
+    # the same wrench seen on a plane 1 cm higher: the CoP moves along the force line
+    cop, _ = foot_cop((0.10, 0.20, 0.05), I3, W((50, -20, 500), (-6, -17.5, -0.1)), 0.01)
+    np.testing.assert_allclose(cop, (0.13 + 0.01 * 50 / 500, 0.19 - 0.01 * 20 / 500), atol=1e-12)
+
+
+def test_tilted_foot() -> None:
+    # foot pitched 10 deg, sensor at (0, -0.1, 0.04), 400 N up at c = (0.05, -0.1, 0):
+    # r = (0.05, 0, -0.04), tau_world = (0, -20, 0); the sensor reads R^T F and R^T tau
+    a = math.radians(10.0)
+    rot = rot_y(a)
+    w = W((-400 * math.sin(a), 0.0, 400 * math.cos(a)), (0.0, -20.0, 0.0))
+    cop, fz = foot_cop((0.0, -0.1, 0.04), rot, w, 0.0)
+    np.testing.assert_allclose(cop, (0.05, -0.1), atol=1e-12)
+    assert fz == pytest.approx(400.0)
+
+
+def test_two_feet_weighted_by_their_normal_forces() -> None:
+    left = ((0.10, 0.20, 0.05), I3, W((0, 0, 300), (-0.01 * 300, -0.03 * 300, 0)))  # (0.13, 0.19)
+    right = ((0.0, -0.1, 0.04), I3, W((0, 0, 100), (0.0, -0.02 * 100, 0)))  # (0.02, -0.1)
+    zmp, fz = zmp_from_wrenches(*left, *right, 0.0)
+    np.testing.assert_allclose(zmp, (0.75 * 0.13 + 0.25 * 0.02, 0.75 * 0.19 - 0.25 * 0.1))
+    assert fz == pytest.approx(400.0)
+    # an unloaded foot (below 10 N) adds nothing, even with a wild torque
+    light = ((0.0, -0.1, 0.04), I3, W((0, 0, 5), (3.0, 3.0, 0)))
+    zmp, fz = zmp_from_wrenches(*left, *light, 0.0)
+    np.testing.assert_allclose(zmp, (0.13, 0.19), atol=1e-12)
+    assert fz == pytest.approx(300.0)
+    cop, fz = foot_cop(*light, 0.0)
+    assert np.isnan(cop).all() and fz == pytest.approx(5.0)
+    # nothing carries: NaN
+    zmp, fz = zmp_from_wrenches(*light, *light, 0.0)
+    assert np.isnan(zmp).all() and fz == 0.0
+    # a pulling (swing) foot is ignored
+    pull = ((0.0, -0.1, 0.04), I3, W((0, 0, -20), (0.5, 0.5, 0)))
+    zmp, fz = zmp_from_wrenches(*left, *pull, 0.0)
+    np.testing.assert_allclose(zmp, (0.13, 0.19), atol=1e-12)
+
+
+def test_foot_mass_compensation() -> None:
+    rot = rpy_to_matrix(0.1, -0.2, 0.3)
+    ps, com, m, g = np.array([0.1, 0.2, 0.05]), np.array([0.12, 0.19, 0.03]), 2.0, 9.81
+    weight = np.array([0, 0, -m * g])
+    hang = W(rot.T @ weight, rot.T @ np.cross(com - ps, weight))  # a hanging foot's reading
+    out = compensate_foot_mass(hang, ps, rot, m, com, g)
+    np.testing.assert_allclose(out.force, 0.0, atol=1e-12)
+    np.testing.assert_allclose(out.torque, 0.0, atol=1e-12)
+    # standing: the reading is the ground wrench less the foot's weight
+    grf_f, c = np.array([10.0, -5.0, 400.0]), np.array([0.14, 0.18, 0.0])
+    grf_t = np.cross(c - ps, grf_f)
+    reading = W(rot.T @ (grf_f + weight), rot.T @ (grf_t + np.cross(com - ps, weight)))
+    out = compensate_foot_mass(reading, ps, rot, m, com, g)
+    np.testing.assert_allclose(rot @ out.force, grf_f, atol=1e-12)
+    np.testing.assert_allclose(rot @ out.torque, grf_t, atol=1e-12)
+    cop, _ = foot_cop(ps, rot, out, 0.0)
+    np.testing.assert_allclose(cop, c[:2], atol=1e-12)
+
+
+# --- StateEstimator on synthetic records ----------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def estimator() -> StateEstimator:
+    return StateEstimator(P)
+
+
+def record(q: np.ndarray, rot: np.ndarray, wl: Wrench, wr: Wrench) -> SensorRecord:
+    z = np.zeros(3)
+    return SensorRecord(
+        t=1.5, q=q, qd=np.zeros(24), imu_quat=matrix_to_quat(rot), imu_gyro=z, imu_accel=z,
+        ft_left=wl, ft_right=wr, sole_left=np.zeros(2), sole_right=np.zeros(2),
+    )  # fmt: skip
+
+
+def walking_q() -> np.ndarray:
+    q = ik.default_q(P)
+    vals = {"l_hip_pitch": -0.5, "l_knee": 0.8, "l_ankle_pitch": -0.25, "l_hip_roll": 0.05,
+            "r_hip_pitch": -0.1, "r_knee": 0.4, "r_ankle_pitch": -0.3, "r_hip_yaw": -0.05,
+            "pelvis_yaw": 0.05, "pelvis_roll": -0.03}  # fmt: skip
+    for k, v in vals.items():
+        q[JOINT_NAMES.index(k)] = v
+    return q
+
+
+def test_base_anchored_at_the_stance_foot(estimator: StateEstimator) -> None:
+    q = walking_q()
+    rot = rpy_to_matrix(0.04, -0.07, 0.6)
+    base = np.array([1.2, -0.4, 0.93])
+    pl, rl, pr, rr = ik.forward_feet(P, q, base, rot)
+    none = W((0, 0, 0), (0, 0, 0))
+    rec = record(q, rot, none, none)
+    for stance, anchor in (("l", {"l": pl}), ("r", {"r": pr}), ("both", {"l": pl, "r": pr})):
+        est = estimator.update(rec, stance, anchor)  # type: ignore[arg-type]
+        np.testing.assert_allclose(est.base_pos, base, atol=1e-12)
+        np.testing.assert_allclose(est.base_rot, rot, atol=1e-12)
+        np.testing.assert_allclose(est.ankle_left, pl, atol=1e-12)
+        np.testing.assert_allclose(est.ankle_right, pr, atol=1e-12)
+        np.testing.assert_allclose(est.foot_rot_left, rl, atol=1e-12)
+        np.testing.assert_allclose(est.foot_rot_right, rr, atol=1e-12)
+        drop = P.ankle_height - P.ft_sensor_height
+        np.testing.assert_allclose(est.ft_left, pl - drop * rl[:, 2], atol=1e-12)
+        assert est.roll_deg == pytest.approx(math.degrees(0.04))
+        assert est.pitch_deg == pytest.approx(math.degrees(-0.07))
+        assert est.t == 1.5 and est.stance == stance
+    # anchored on the left foot alone, the ground is under that foot
+    est = estimator.update(rec, "l", {"l": pl})
+    assert est.ground_z == pytest.approx(pl[2] - P.ankle_height)
+    # inconsistent anchors in double support: the mean of both
+    est = estimator.update(rec, "both", {"l": pl + [0.01, 0, 0], "r": pr + [0, 0.02, 0]})
+    np.testing.assert_allclose(est.base_pos, base + [0.005, 0.01, 0.0], atol=1e-12)
+    with pytest.raises(ValueError):
+        estimator.update(rec, "x", {"l": pl})  # type: ignore[arg-type]
+
+
+def test_com_matches_mujoco_subtree_com(estimator: StateEstimator) -> None:
+    model = compile_model(P)
+    data = mujoco.MjData(model)
+    q = walking_q()
+    rot = rpy_to_matrix(0.1, 0.05, -0.3)
+    base = np.array([0.3, 0.1, 1.0])
+    data.qpos[:3], data.qpos[3:7], data.qpos[7:] = base, matrix_to_quat(rot), q
+    mujoco.mj_forward(model, data)
+    pl = data.body("l_foot").xpos.copy()
+    est = estimator.update(record(q, rot, W((0, 0, 0), (0, 0, 0)), W((0, 0, 0), (0, 0, 0))),
+                           "l", {"l": pl})  # fmt: skip
+    np.testing.assert_allclose(est.com, data.subtree_com[model.body("upper_body").id], atol=1e-12)
+    np.testing.assert_allclose(estimator.com(q, base, matrix_to_quat(rot)), est.com, atol=1e-12)
+    assert mujoco.mj_getTotalmass(model) == pytest.approx(P.total_mass)
+
+
+def test_zmp_of_a_synthetic_stance_with_foot_weight(estimator: StateEstimator) -> None:
+    """Readings built like the real sensor's (ground wrench minus the foot's weight)."""
+    _, _, q = standing_pose(P, knee=0.3)
+    rot = I3
+    pl, _, pr, _ = ik.forward_feet(P, q, np.zeros(3), rot)
+    anchors = {"l": np.array([0.0, 0.095, P.ankle_height]), "r": np.array([0.0, -0.095, 0.09])}
+    drop = P.ankle_height - P.ft_sensor_height
+    est0 = estimator.update(record(q, rot, W((0, 0, 0), (0, 0, 0)), W((0, 0, 0), (0, 0, 0))),
+                            "both", anchors)  # fmt: skip
+    model, data = estimator.model, estimator.data  # foot CoMs at this pose (just computed)
+    mg = 2.0 * 9.81  # foot + toe
+    readings = {}
+    for side, load, c in (("l", 400.0, (0.03, 0.09)), ("r", 192.5, (-0.01, -0.1))):
+        ps = anchors[side] - [0, 0, drop]
+        cf = sum(model.body_mass[b] * data.xipos[b] for b in
+                 (model.body(f"{side}_foot").id, model.body(f"{side}_toe").id)) / 2.0  # fmt: skip
+        weight = np.array([0, 0, -mg])
+        f = np.array([0, 0, load]) + weight
+        t = np.cross(np.array([c[0], c[1], 0.0]) - ps, [0, 0, load]) + np.cross(cf - ps, weight)
+        readings[side] = W(tuple(f), tuple(t))
+    est = estimator.update(record(q, rot, readings["l"], readings["r"]), "both", anchors)
+    assert est.ground_z == pytest.approx(0.0, abs=1e-12)
+    np.testing.assert_allclose(est.cop_left, (0.03, 0.09), atol=1e-12)
+    np.testing.assert_allclose(est.cop_right, (-0.01, -0.1), atol=1e-12)
+    want = (400.0 * np.array([0.03, 0.09]) + 192.5 * np.array([-0.01, -0.1])) / 592.5
+    np.testing.assert_allclose(est.zmp, want, atol=1e-12)
+    assert est.fz_total == pytest.approx(592.5)
+    assert est.fz_left == pytest.approx(400.0) and est.fz_right == pytest.approx(192.5)
+    np.testing.assert_allclose(est.com, est0.com, atol=1e-15)
+    raw = StateEstimator(P, model=model, compensate_foot_mass=False)
+    est = raw.update(record(q, rot, readings["l"], readings["r"]), "both", anchors)
+    assert est.fz_total == pytest.approx(592.5 - 2 * mg)
+
+
+# --- against the MuJoCo model's own contact forces ------------------------------------
+
+
+def test_estimate_of_the_robot_standing_in_mujoco() -> None:
+    """Stand the model in MuJoCo; the estimated ZMP is the CoP of the contact forces.
+
+    The MuJoCo force/torque sensors give the wrench of the parent on the foot; the record
+    convention is the foot's on the leg, so the readings are negated (the simulator's job).
+    """
+    model = compile_model(P)
+    data = mujoco.MjData(model)
+    base, quat, q = standing_pose(P, knee=0.3)
+    data.qpos[:3], data.qpos[3:7], data.qpos[7:] = base, quat, q
+    data.ctrl[:] = q
+    data.act[:] = q
+    for _ in range(1000):
+        mujoco.mj_step(model, data)
+    mujoco.mj_forward(model, data)
+    sl, s = sensor_slices(model), data.sensordata
+    rec = SensorRecord(
+        t=data.time, q=s[joint_slice(model, "q")].copy(), qd=s[joint_slice(model, "qd")].copy(),
+        imu_quat=s[sl["imu_quat"]].copy(), imu_gyro=s[sl["imu_gyro"]].copy(),
+        imu_accel=s[sl["imu_accel"]].copy(),
+        ft_left=Wrench(-s[sl["l_ft_force"]], -s[sl["l_ft_torque"]]),
+        ft_right=Wrench(-s[sl["r_ft_force"]], -s[sl["r_ft_torque"]]),
+        sole_left=np.zeros(2), sole_right=np.zeros(2),
+    )  # fmt: skip
+    # the total contact wrench on the robot and its CoP on z = 0
+    force, moment = np.zeros(3), np.zeros(3)
+    f6 = np.zeros(6)
+    for i in range(data.ncon):
+        con = data.contact[i]
+        mujoco.mj_contactForce(model, data, i, f6)
+        f = con.frame.reshape(3, 3).T @ f6[:3]  # geom1 -> geom2; the robot is geom2
+        assert model.geom_bodyid[con.geom2] != 0 and model.geom_bodyid[con.geom1] == 0
+        force += f
+        moment += np.cross(con.pos, f)
+    cop = np.array([-moment[1], moment[0]]) / force[2]  # small shear: ~1e-7 m at z = 0
+    anchors = {side: data.body(f"{side}_foot").xpos.copy() for side in "lr"}
+    est = StateEstimator(P).update(rec, "both", anchors, ground_z=0.0)
+    assert force[2] == pytest.approx(P.total_mass * 9.81, rel=1e-3)
+    assert est.fz_total == pytest.approx(force[2], abs=0.05)
+    np.testing.assert_allclose(est.zmp, cop, atol=2e-5)
+    np.testing.assert_allclose(est.base_pos, data.qpos[:3], atol=1e-9)
+    mujoco.mj_comPos(model, data)
+    np.testing.assert_allclose(est.com, data.subtree_com[1], atol=1e-9)
+    np.testing.assert_allclose(est.ft_left, data.site("l_ft").xpos, atol=1e-9)
