@@ -74,6 +74,9 @@ class GaitConfig:
     """Lateral ZMP offset from the ankle towards the body centre during an SSP [m]."""
     horizon_steps: int = 3
     """Steps in the CoG planning horizon (Lola: three)."""
+    zmp_counter_fraction: float = 0.4
+    """Share of ``start_time`` at which the initial DSP's ZMP passes its anticipatory
+    counter-motion waypoint (solved by the first plan so that the walk starts from rest)."""
 
     @property
     def t_dsp(self) -> float:
@@ -97,6 +100,7 @@ class GaitConfig:
         check_range("gait.zmp_toe_offset", self.zmp_toe_offset, -0.07, 0.14)
         check_range("gait.zmp_inward_offset", self.zmp_inward_offset, -0.05, 0.07)
         check_int("gait.horizon_steps", self.horizon_steps, 2, 6)
+        check_range("gait.zmp_counter_fraction", self.zmp_counter_fraction, 0.05, 0.95)
 
 
 @dataclass(frozen=True)
@@ -109,11 +113,20 @@ class CollocationConfig:
     """Collocation points per knot interval (over-determined for > 1)."""
     boundary_weight: float = 1e3
     """Weight of the soft terminal boundary rows relative to the ODE rows."""
+    initial_acc_weight: float = 1.0
+    """Weight of the soft initial-acceleration row at a replan, in ZMP-error units relative to
+    one ODE row (0 disables it)."""
+    terminal_preview: float = 1.5
+    """Preview beyond the horizon's end for the terminal capture condition [s]: the divergent
+    component's target is the ZMP ahead, exponentially weighted over this time (0: the ZMP
+    at the horizon's end)."""
 
     def validate(self) -> None:
         check_range("collocation.knot_spacing", self.knot_spacing, 0.005, 0.2)
         check_int("collocation.points_per_interval", self.points_per_interval, 1, 8)
         check_range("collocation.boundary_weight", self.boundary_weight, 1.0, 1e8)
+        check_range("collocation.initial_acc_weight", self.initial_acc_weight, 0.0, 1e8)
+        check_range("collocation.terminal_preview", self.terminal_preview, 0.0, 10.0)
 
 
 @dataclass(frozen=True)
@@ -132,6 +145,11 @@ class ControlConfig:
     """Foot force-difference admittance ``K_F`` [m / (N s)]."""
     force_tau: float = 0.2
     """Foot force admittance return time constant [s]."""
+    swing_force_gain: float = 3e-3
+    """Admittance ``K_S`` lifting a swing foot that touches before the planned end of its
+    swing [m / (N s)] (its planned load is zero)."""
+    swing_release: float = 0.03
+    """Time constant with which that lift is released once the DSP begins [s]."""
     max_foot_rotation: float = 0.15
     """Clamp on the admittance foot rotation [rad]."""
     max_foot_dz: float = 0.05
@@ -146,6 +164,8 @@ class ControlConfig:
         check_range("control.torque_tau", self.torque_tau, 0.005, 10.0)
         check_range("control.force_gain", self.force_gain, 0.0, 0.01)
         check_range("control.force_tau", self.force_tau, 0.005, 10.0)
+        check_range("control.swing_force_gain", self.swing_force_gain, 0.0, 0.1)
+        check_range("control.swing_release", self.swing_release, 0.002, 1.0)
         check_range("control.max_foot_rotation", self.max_foot_rotation, 0.0, 0.5)
         check_range("control.max_foot_dz", self.max_foot_dz, 0.0, 0.2)
         check_range("control.max_glide_dz", self.max_glide_dz, 0.0, 0.3)

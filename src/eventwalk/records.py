@@ -61,6 +61,11 @@ class SensorRecord:
 
 @dataclass(frozen=True, slots=True)
 class CommandRecord:
-    """Joint position commands for the servos [rad], order of ``JOINT_NAMES``."""
+    """Joint commands for the servos, order of ``JOINT_NAMES``.
+
+    ``q_des`` are the position commands [rad]; ``qd_des`` the velocity feedforward of the
+    servos' damping loop [rad/s] (``None``: zero, a pure position servo with damping).
+    """
 
     q_des: FloatArray
+    qd_des: FloatArray | None = None

@@ -8,6 +8,7 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from numpy.typing import ArrayLike
 
 from eventwalk.control import ik
 from eventwalk.control.estimation import (
@@ -25,7 +26,7 @@ P = RobotParams()
 I3 = np.eye(3)
 
 
-def W(f: tuple[float, float, float], t: tuple[float, float, float]) -> Wrench:
+def W(f: ArrayLike, t: ArrayLike) -> Wrench:
     return Wrench(force=np.array(f, dtype=float), torque=np.array(t, dtype=float))
 
 
@@ -141,7 +142,7 @@ def test_base_anchored_at_the_stance_foot(estimator: StateEstimator) -> None:
     none = W((0, 0, 0), (0, 0, 0))
     rec = record(q, rot, none, none)
     for stance, anchor in (("l", {"l": pl}), ("r", {"r": pr}), ("both", {"l": pl, "r": pr})):
-        est = estimator.update(rec, stance, anchor)  # type: ignore[arg-type]
+        est = estimator.update(rec, stance, anchor)
         np.testing.assert_allclose(est.base_pos, base, atol=1e-12)
         np.testing.assert_allclose(est.base_rot, rot, atol=1e-12)
         np.testing.assert_allclose(est.ankle_left, pl, atol=1e-12)
@@ -160,7 +161,7 @@ def test_base_anchored_at_the_stance_foot(estimator: StateEstimator) -> None:
     est = estimator.update(rec, "both", {"l": pl + [0.01, 0, 0], "r": pr + [0, 0.02, 0]})
     np.testing.assert_allclose(est.base_pos, base + [0.005, 0.01, 0.0], atol=1e-12)
     with pytest.raises(ValueError):
-        estimator.update(rec, "x", {"l": pl})  # type: ignore[arg-type]
+        estimator.update(rec, "x", {"l": pl})
 
 
 def test_com_matches_mujoco_subtree_com(estimator: StateEstimator) -> None:
@@ -198,7 +199,7 @@ def test_zmp_of_a_synthetic_stance_with_foot_weight(estimator: StateEstimator) -
         weight = np.array([0, 0, -mg])
         f = np.array([0, 0, load]) + weight
         t = np.cross(np.array([c[0], c[1], 0.0]) - ps, [0, 0, load]) + np.cross(cf - ps, weight)
-        readings[side] = W(tuple(f), tuple(t))
+        readings[side] = W(f, t)
     est = estimator.update(record(q, rot, readings["l"], readings["r"]), "both", anchors)
     assert est.ground_z == pytest.approx(0.0, abs=1e-12)
     np.testing.assert_allclose(est.cop_left, (0.03, 0.09), atol=1e-12)
@@ -216,6 +217,21 @@ def test_zmp_of_a_synthetic_stance_with_foot_weight(estimator: StateEstimator) -
 # --- against the MuJoCo model's own contact forces ------------------------------------
 
 
+def contact_cop(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
+    """Total contact force on the robot and its CoP on ``z = 0``, from MuJoCo's contacts."""
+    force, moment = np.zeros(3), np.zeros(3)
+    f6 = np.zeros(6)
+    for i in range(data.ncon):
+        con = data.contact[i]
+        mujoco.mj_contactForce(model, data, i, f6)
+        f = con.frame.reshape(3, 3).T @ f6[:3]  # geom1 -> geom2; the robot is geom2
+        assert model.geom_bodyid[con.geom2] != 0 and model.geom_bodyid[con.geom1] == 0
+        force += f
+        moment += np.cross(con.pos, f)
+    # the moment about the CoP on z = 0 has no horizontal part (small shear: ~1e-7 m)
+    return force, np.array([-moment[1], moment[0]]) / force[2]
+
+
 def test_estimate_of_the_robot_standing_in_mujoco() -> None:
     """Stand the model in MuJoCo; the estimated ZMP is the CoP of the contact forces.
 
@@ -226,7 +242,7 @@ def test_estimate_of_the_robot_standing_in_mujoco() -> None:
     data = mujoco.MjData(model)
     base, quat, q = standing_pose(P, knee=0.3)
     data.qpos[:3], data.qpos[3:7], data.qpos[7:] = base, quat, q
-    data.ctrl[:] = q
+    data.ctrl[:24] = q
     data.act[:] = q
     for _ in range(1000):
         mujoco.mj_step(model, data)
@@ -240,17 +256,7 @@ def test_estimate_of_the_robot_standing_in_mujoco() -> None:
         ft_right=Wrench(-s[sl["r_ft_force"]], -s[sl["r_ft_torque"]]),
         sole_left=np.zeros(2), sole_right=np.zeros(2),
     )  # fmt: skip
-    # the total contact wrench on the robot and its CoP on z = 0
-    force, moment = np.zeros(3), np.zeros(3)
-    f6 = np.zeros(6)
-    for i in range(data.ncon):
-        con = data.contact[i]
-        mujoco.mj_contactForce(model, data, i, f6)
-        f = con.frame.reshape(3, 3).T @ f6[:3]  # geom1 -> geom2; the robot is geom2
-        assert model.geom_bodyid[con.geom2] != 0 and model.geom_bodyid[con.geom1] == 0
-        force += f
-        moment += np.cross(con.pos, f)
-    cop = np.array([-moment[1], moment[0]]) / force[2]  # small shear: ~1e-7 m at z = 0
+    force, cop = contact_cop(model, data)
     anchors = {side: data.body(f"{side}_foot").xpos.copy() for side in "lr"}
     est = StateEstimator(P).update(rec, "both", anchors, ground_z=0.0)
     assert force[2] == pytest.approx(P.total_mass * 9.81, rel=1e-3)
@@ -260,3 +266,32 @@ def test_estimate_of_the_robot_standing_in_mujoco() -> None:
     mujoco.mj_comPos(model, data)
     np.testing.assert_allclose(est.com, data.subtree_com[1], atol=1e-9)
     np.testing.assert_allclose(est.ft_left, data.site("l_ft").xpos, atol=1e-9)
+
+
+def test_estimate_from_the_simulator_records_matches_its_ground_truth() -> None:
+    """The simulator's records (its F/T sign conversion) give the truth back: the two
+    engineers' conventions agree."""
+    from eventwalk.config import SimConfig
+    from eventwalk.sim.simulator import Simulator
+
+    cfg = SimConfig(imu_noise_deg=0.0, ft_noise=0.0, ft_torque_noise=0.0)
+    sim = Simulator(P, cfg)
+    for _ in range(300):
+        sim.step()
+    truth = sim.truth()
+    rec = sim.read_sensors()
+    est = StateEstimator(P).update(
+        rec, "both", {"l": truth.foot_left, "r": truth.foot_right}, ground_z=0.0
+    )
+    # the readings lag the truth by one physics step; the robot stands nearly still
+    np.testing.assert_allclose(est.base_pos, truth.base_pos, atol=1e-5)
+    np.testing.assert_allclose(est.com, truth.com, atol=1e-5)
+    assert math.radians(est.roll_deg) == pytest.approx(truth.base_rpy[0], abs=1e-5)
+    assert math.radians(est.pitch_deg) == pytest.approx(truth.base_rpy[1], abs=1e-5)
+    assert est.fz_total == pytest.approx(P.total_mass * 9.81, rel=5e-3)
+    assert est.fz_left == pytest.approx(est.fz_right, rel=1e-3)
+    # the contacts of the step that computed the readings
+    force, cop = contact_cop(sim.model, sim.data)
+    assert est.fz_total == pytest.approx(force[2], abs=0.05)
+    np.testing.assert_allclose(est.zmp, cop, atol=2e-5)
+    assert est.cop_left[1] > 0.05 and est.cop_right[1] < -0.05

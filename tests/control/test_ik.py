@@ -189,6 +189,16 @@ def test_round_trip_through_the_mujoco_model() -> None:
             np.testing.assert_allclose(site.xmat.reshape(3, 3), r_t, atol=1e-9)
         # the upper_body origin is the pelvis joint point
         np.testing.assert_allclose(data.body("pelvis").xpos, bp, atol=1e-12)
+        # the intermediate frames agree with the model's bodies too
+        rot_p, left, right = ik.leg_frames(P, res.q, bp, br)
+        np.testing.assert_allclose(data.body("pelvis").xmat.reshape(3, 3), rot_p, atol=1e-12)
+        for side, fr in (("l", left), ("r", right)):
+            frames = [("thigh", fr.hip, fr.thigh_rot), ("shank", fr.knee, fr.shank_rot)]
+            for body, pos, rot in [*frames, ("foot", fr.ankle, fr.foot_rot)]:
+                np.testing.assert_allclose(data.body(f"{side}_{body}").xpos, pos, atol=1e-9)
+                np.testing.assert_allclose(
+                    data.body(f"{side}_{body}").xmat.reshape(3, 3), rot, atol=1e-9
+                )
 
 
 def test_standing_pose_of_the_model_puts_the_soles_on_the_ground() -> None:

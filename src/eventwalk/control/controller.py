@@ -24,17 +24,22 @@ from eventwalk.config import RunConfig
 from eventwalk.control import ik
 from eventwalk.control.contact import ContactDetector
 from eventwalk.control.estimation import Estimate, StateEstimator
-from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
+from eventwalk.control.kinematics import rpy_to_matrix
 from eventwalk.control.stabilizer import FootMeasurement, FootOffsets, Stabilizer
 from eventwalk.phases.base import Command, StepEvent
+from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
 from eventwalk.planning.footsteps import plan_straight
-from eventwalk.planning.pattern import PatternGenerator, PatternSample
+from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.planning.three_mass import ThreeMassParams
 from eventwalk.records import CommandRecord, FloatArray, SensorRecord
-from eventwalk.robot.params import JOINT_NAMES
 
 _EYE = np.eye(3)
+_QUAT_ID = np.array([1.0, 0.0, 0.0, 0.0])
+VELOCITY_FILTER = 0.05
+"""Per-cycle gain of the first-order filter on the velocity feedforward (20 ms at 1 kHz)."""
+COM_CORRECTION_GAIN = 0.5
+"""Share of the whole-body CoM error corrected per cycle by the IK's body position."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -100,19 +105,28 @@ class WalkingController:
         m_foot = float(model.body_mass[foot_bodies].sum()) / 2.0
         self.masses = ThreeMassParams(m_body=float(model.body_mass.sum()) - 2 * m_foot, m_foot=m_foot)
         self.footsteps = plan_straight(gait, left0, right0)
-        self.pattern = PatternGenerator(gait, cfg.collocation, self.masses, self.footsteps)
+        self.pattern = PatternGenerator(
+            gait, cfg.collocation, self.masses, self.footsteps, left0=left0, right0=right0
+        )
         # standing pose: ankles under the hips, the upper-body mass at the planned height
         q_stand = self._standing_q(gait.cog_height)
         self.body_offset = upper_body_offset(self.estimator, q_stand, foot_bodies)
-        cog0 = np.array([0.0, 0.0])
-        self.pattern.replan(0.0, cog0, np.zeros(2), np.zeros(2))
-        self.machine = PhaseMachine(cfg.events, cfg.impact_enabled, cfg.glide_enabled)
+        self.foot_mass_offset = self._foot_mass_offset(foot_bodies)
+        self.com_correction = np.zeros(3)
+        self._q_prev: FloatArray | None = None
+        self._qd = np.zeros(len(q_stand))
+        self.pattern.start()
+        self.machine = PhaseMachine(
+            cfg.events, cfg.impact_enabled, cfg.glide_enabled, window=self._segment_window
+        )
         self.contacts = ContactDetector(cfg.events)
         self.stabilizer = Stabilizer(cfg.control, float(model.body_mass.sum()), self.dt)
         self.anchor = {"l": left0 + self.ankle, "r": right0 + self.ankle}
         self._replanned_step = -1
         self.joint_limit = False
         self.limited_joints: set[str] = set()
+        self.q_min = np.full(len(q_stand), np.inf)
+        self.q_max = np.full(len(q_stand), -np.inf)
         self.telemetry: Telemetry | None = None
         self.estimate: Estimate | None = None
 
@@ -128,11 +142,39 @@ class WalkingController:
         )
         return res.q
 
+    def _foot_mass_offset(self, foot_bodies: list[int]) -> dict[str, FloatArray]:
+        """Centre of the bodies lumped into each foot mass, from the ground point below the
+        ankle (standing pose of the last :meth:`StateEstimator.com` call)."""
+        model, data = self.estimator.model, self.estimator.data
+        out: dict[str, FloatArray] = {}
+        for side in ("l", "r"):
+            ids = [b for b in foot_bodies if model.body(b).name.startswith(side)]
+            m = model.body_mass[ids]
+            c = m @ data.xipos[ids] / m.sum()
+            ankle = data.xpos[model.body(f"{side}_foot").id]
+            out[side] = np.asarray(c - ankle + self.ankle)
+        return out
+
+    def model_com(self, cmd: Command) -> FloatArray:
+        """Whole-body centre of mass of the three-mass model for a command (eq. 1's masses)."""
+        m = self.masses
+        return (
+            m.m_body * cmd.cog_pos
+            + m.m_foot * (cmd.foot_left + self.foot_mass_offset["l"])
+            + m.m_foot * (cmd.foot_right + self.foot_mass_offset["r"])
+        ) / (m.m_body + 2.0 * m.m_foot)
+
     def initial_pose(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(base_pos, base_quat, q)`` of the robot standing at the start of the walk."""
-        s = self.pattern.sample(0.0)
-        res = self._ik(s.cog_pos, s.foot_pos_left, s.foot_pos_right, None)
-        return s.cog_pos - self.body_offset, np.array([1.0, 0.0, 0.0, 0.0]), res.q
+        cmd = command_from_sample(self.pattern.sample(0.0), "DSP")
+        for _ in range(20):  # converge the CoM correction
+            res = self._ik(cmd, None)
+        body = cmd.cog_pos - self.body_offset + self.com_correction
+        return body, _QUAT_ID.copy(), res.q
+
+    def _segment_window(self, t: float) -> tuple[float, float]:
+        seg = self.pattern.timeline.segment_at(t)
+        return (seg.t0, seg.t1)
 
     @property
     def events(self) -> list[StepEvent]:
@@ -145,20 +187,23 @@ class WalkingController:
     @property
     def done_time(self) -> float:
         """The planned end of the walk (standing time included) [s]."""
-        return float(self.pattern.end_time)
+        return float(self.pattern.timeline.t_end)
 
     # ------------------------------------------------------------------ cycle
-    def _ik(
-        self,
-        cog: FloatArray,
-        foot_left: FloatArray,
-        foot_right: FloatArray,
-        offsets: FootOffsets | None,
-    ) -> ik.IKResult:
+    def _ik(self, cmd: Command, offsets: FootOffsets | None) -> ik.IKResult:
+        """Joint positions for the commanded task-space targets.
+
+        The upper body's position is chosen so that the robot's whole-body centre of mass
+        (computed with the controller's own kinematic model) is the three-mass model's
+        (eq. 1): the commanded body position is ``x_b - offset + c`` where the correction
+        ``c`` integrates the CoM error of the previous cycles' solutions (one forward
+        kinematics per cycle; at 1 kHz it converges within a few cycles and removes the
+        error of lumping the thighs into the upper body).
+        """
         p = self.robot
-        body = cog - self.body_offset
-        al = foot_left + self.ankle
-        ar = foot_right + self.ankle
+        body = cmd.cog_pos - self.body_offset + self.com_correction
+        al = cmd.foot_left + self.ankle
+        ar = cmd.foot_right + self.ankle
         if offsets is None:
             rl = rr = _EYE
         else:
@@ -168,7 +213,10 @@ class WalkingController:
             ar[2] += offsets.dz_right
             rl = rpy_to_matrix(float(offsets.rot_left[0]), float(offsets.rot_left[1]), 0.0)
             rr = rpy_to_matrix(float(offsets.rot_right[0]), float(offsets.rot_right[1]), 0.0)
-        return ik.solve(p, body, _EYE, al, rl, ar, rr)
+        res = ik.solve(p, body, _EYE, al, rl, ar, rr)
+        com = self.estimator.com(res.q, body, _QUAT_ID)
+        self.com_correction += COM_CORRECTION_GAIN * (self.model_com(cmd) - com)
+        return res
 
     def step(self, s: SensorRecord) -> CommandRecord:
         """One control cycle."""
@@ -182,8 +230,6 @@ class WalkingController:
             sample = self.pattern.sample(t)
         cmd = self.machine.update(t, contact, sample)
         est = self._estimate(s, cmd)
-        g = self.cfg.gait
-        del g
         meas = {
             "l": FootMeasurement(est.fz_left, est.cop_left),
             "r": FootMeasurement(est.fz_right, est.cop_right),
@@ -203,10 +249,12 @@ class WalkingController:
             feet_xy={"l": cmd.foot_left[:2], "r": cmd.foot_right[:2]},
             meas=meas,
         )
-        res = self._ik(cmd.cog_pos, cmd.foot_left, cmd.foot_right, offsets)
+        res = self._ik(cmd, offsets)
         if res.limited:
             self.joint_limit = True
             self.limited_joints.update(res.limited_joints)
+        np.minimum(self.q_min, res.q, out=self.q_min)
+        np.maximum(self.q_max, res.q, out=self.q_max)
         self.estimate = est
         self.telemetry = Telemetry(
             t=t,
@@ -214,7 +262,7 @@ class WalkingController:
             step=cmd.step,
             zmp_ref=cmd.zmp,
             zmp=est.zmp,
-            cog_ref=cmd.cog_pos,
+            cog_ref=self.model_com(cmd),
             cog=est.com,
             pitch_deg=est.pitch_deg,
             roll_deg=est.roll_deg,
@@ -224,7 +272,13 @@ class WalkingController:
             fz_right=est.fz_right,
             joint_limit=res.limited,
         )
-        return CommandRecord(q_des=res.q)
+        q = res.q
+        if self._q_prev is not None:
+            # velocity feedforward of the servos: the command's derivative, low-passed so the
+            # force control's small corrections are not amplified by the damping gain
+            self._qd += VELOCITY_FILTER * ((q - self._q_prev) / self.dt - self._qd)
+        self._q_prev = q
+        return CommandRecord(q_des=q, qd_des=self._qd.copy())
 
     def _estimate(self, s: SensorRecord, cmd: Command) -> Estimate:
         """State estimate anchored at the stance foot (or both in double support)."""
@@ -241,5 +295,3 @@ class WalkingController:
             ground = 0.5 * float(cmd.foot_left[2] + cmd.foot_right[2])
         return self.estimator.update(s, stance, self.anchor, ground_z=ground)
 
-
-__all__ = ["WalkingController", "Telemetry", "JOINT_NAMES", "matrix_to_quat", "PatternSample"]

@@ -301,7 +301,7 @@ class StateEstimator:
     def update(
         self,
         sensors: SensorRecord,
-        stance: Stance,
+        stance: Stance | str,
         stance_anchor: Mapping[str, ArrayLike],
         ground_z: float | None = None,
     ) -> Estimate:

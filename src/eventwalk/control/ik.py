@@ -17,7 +17,7 @@ through.
 The leg IK is Kajita's closed form ("Introduction to Humanoid Robotics", sec. 2.5) with the
 pelvis joints' rotation in the hip frame. The knee takes the positive (flexed) branch, hip
 yaw comes from ``atan2`` and stays near 0 for straight walking, so the solution is
-continuous. Everything is scalar ``math``: about 15 us for both legs in CPython
+continuous. Everything is scalar ``math``: about 9 us for both legs in CPython
 (``benchmarks/bench_ik.py``).
 """
 
@@ -39,6 +39,7 @@ Vec = tuple[float, float, float]
 
 __all__ = [
     "IKResult",
+    "LegFrames",
     "RELAXED_ARM_POSE",
     "default_q",
     "feet_scalar",

@@ -30,7 +30,10 @@ The ideal pattern is modified in three steps every control cycle:
 
    and the feet are moved by ``-dz/2`` (left) and ``+dz/2`` (right): a left foot that
    carries less than its share is lowered. A swing foot is position controlled: its
-   offsets return to zero with ``tau`` and no force term.
+   offsets return to zero with ``tau``. Its planned load is zero, so when it touches the
+   ground before the planned end of the swing (flat ground, the robot a millimetre lower
+   than planned) a vertical law lifts it by ``d(dz_s)/dt = K_S F_s - dz_s / tau``
+   instead of letting it push the robot over.
 """
 
 from __future__ import annotations
@@ -113,6 +116,7 @@ class Stabilizer:
         self.dt = dt
         self.rot = {"l": np.zeros(2), "r": np.zeros(2)}
         self.dz = 0.0
+        self.dz_swing = {"l": 0.0, "r": 0.0}
         self.last_d_moment = np.zeros(2)
 
     def reset(self) -> None:
@@ -165,16 +169,28 @@ class Stabilizer:
                 # roll about x: a moment +x on the foot yields +x rotation, likewise y.
                 rot += cfg.torque_gain * err * dt
             np.clip(rot, -lim, lim, out=rot)
-        both = force_controlled["l"] and force_controlled["r"] and contact["l"] and contact["r"]
+        # in double support the normal-force difference is controlled whether or not a foot
+        # is sensed on the ground yet: an unloaded foot that should carry load is lowered
+        both = force_controlled["l"] and force_controlled["r"]
         self.dz -= self.dz * (dt / cfg.force_tau)
         if both:
             df_des = (shares["l"] - shares["r"]) * self.weight
             df_meas = meas["l"].fz - meas["r"].fz
             self.dz += cfg.force_gain * (df_des - df_meas) * dt
         self.dz = float(np.clip(self.dz, -cfg.max_foot_dz, cfg.max_foot_dz))
+        # a position-controlled swing foot that touches the ground early carries no load in
+        # the plan (share 0): its height yields to the sensed force until the DSP begins
+        # in double support the lift is released (within ``swing_release`` s) and the
+        # force-difference law above takes over
+        release = dt / (cfg.swing_release if both else cfg.force_tau)
+        for side in ("l", "r"):
+            z = self.dz_swing[side] * (1.0 - release)
+            if not force_controlled[side] and contact[side]:
+                z += cfg.swing_force_gain * max(meas[side].fz, 0.0) * dt  # lift
+            self.dz_swing[side] = float(np.clip(z, -cfg.max_foot_dz, cfg.max_foot_dz))
         return FootOffsets(
             rot_left=self.rot["l"].copy(),
             rot_right=self.rot["r"].copy(),
-            dz_left=-0.5 * self.dz,
-            dz_right=0.5 * self.dz,
+            dz_left=-0.5 * self.dz + self.dz_swing["l"],
+            dz_right=0.5 * self.dz + self.dz_swing["r"],
         )

@@ -19,6 +19,7 @@ contact time and the glide duration).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from eventwalk.config import EventConfig
@@ -35,6 +36,8 @@ class PhaseMachine:
         impact: enable the impact phase (early contact).
         glide: enable the glide phase (late contact).
         extra_phases: further phases by name (``impact``, ``glide`` or other strategies).
+        window: ``t -> (t0, t1)`` of the pattern's segment running at ``t`` (the planned
+            SSP window of a step); default the sample's own ``ssp_t0``/``ssp_t1``.
     """
 
     def __init__(
@@ -43,6 +46,7 @@ class PhaseMachine:
         impact: bool,
         glide: bool,
         extra_phases: dict[str, Phase] | None = None,
+        window: Callable[[float], tuple[float, float]] | None = None,
     ) -> None:
         self.cfg = events
         self.phases: dict[str, Phase] = {
@@ -50,6 +54,7 @@ class PhaseMachine:
             "SSP": SSP(impact, glide, events.liftoff_ignore),
         }
         self.phases.update(extra_phases or {})
+        self.window = window
         self.ctx = PhaseContext()
         self.current: Phase = self.phases["DSP"]
         self._last_step = -10**9
@@ -80,7 +85,10 @@ class PhaseMachine:
         support = sample.support
         ctx = self.ctx
         ctx.extra["swing"] = "r" if support == "l" else "l"
-        ctx.extra["ssp_window"] = (sample.ssp_t0, sample.ssp_t1)
+        if self.window is not None:
+            ctx.extra["ssp_window"] = self.window(sample.t)
+        else:
+            ctx.extra["ssp_window"] = (sample.ssp_t0, sample.ssp_t1)
         ctx.extra["step"] = sample.step
         self._touched = False
 

@@ -8,9 +8,11 @@ Problem on ``[t0, t1]`` (k right-hand sides sharing ``a`` and ``b``, e.g. the x 
     alpha x(t1) + beta x'(t1) + gamma x''(t1) = c (optional soft rows, e.g. x(t1), x'(t1),
                                                    or the divergent component x + x'/omega).
 
-The ansatz is a uniform cubic B-spline, knots ``t0 + i h`` (``h <= knot_spacing``, ``n``
-intervals), ``x(t) = sum_{i=0}^{n+2} c_i N_i(t)``. On interval ``j`` with ``u = (t - t0)/h - j``
-the four non-zero basis functions (coefficients ``c_j .. c_{j+3}``) are, in closed form,
+The ansatz is a uniform cubic B-spline, knots ``k_0 + i h`` (``h <= knot_spacing``, ``n``
+intervals, ``k_0 = t0`` unless the grid is shifted to align knots with given times, see
+:class:`CollocationGrid`), ``x(t) = sum_{i=0}^{n+2} c_i N_i(t)``. On interval ``j`` with
+``u = (t - k_0)/h - j`` the four non-zero basis functions (coefficients ``c_j .. c_{j+3}``)
+are, in closed form,
 
     N = [(1-u)^3, 3u^3 - 6u^2 + 4, -3u^3 + 3u^2 + 3u + 1, u^3] / 6,
     N' = [-(1-u)^2, 3u^2 - 4u, -3u^2 + 2u + 1, u^2] / (2h),
@@ -18,16 +20,19 @@ the four non-zero basis functions (coefficients ``c_j .. c_{j+3}``) are, in clos
 
 The ODE is required at ``p = points_per_interval`` Gauss-Legendre points per interval
 (``n p`` rows, over-determined for ``p > 1``) and solved in the weighted least-squares sense
-(Buschmann et al. 2007; Seiwald et al. 2020). The two hard conditions fix
-``c_0 = 3 x0 - 2 c_1 - h v0`` and ``c_2 = 3 x0 - 2 c_1 + h v0``; the remaining unknowns
-``(c_1, c_3, ..., c_{n+2})`` keep the band structure, so the normal equations are a symmetric
-positive definite band matrix of half-bandwidth 3, built directly in band storage (O(n), no
-dense matrix) and solved by a banded Cholesky factorization (``scipy.linalg.solveh_banded``)
-for all right-hand sides at once.
+(Buschmann et al. 2007; Seiwald et al. 2020). The two hard conditions at ``t0`` (``u0`` in the
+first interval) are solved for a pair of the first four coefficients (``c_0, c_1`` for
+``u0 <= 1/2``, else ``c_1, c_2``: ``c_e = s_0 + B c_f``, ``B`` 2x2; for ``u0 = 0``:
+``c_0 = 3 x0 - 2 c_1 - h v0``, ``c_2 = 3 x0 - 2 c_1 + h v0``), so they hold exactly. The
+normal equations are built directly in band storage (O(n), no dense matrix); eliminating the
+pair changes only their 4x4 top-left block, so the reduced matrix stays symmetric positive
+definite with half-bandwidth 3 and is solved by a banded Cholesky factorization
+(``scipy.linalg.solveh_banded``) for all right-hand sides at once.
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -147,13 +152,9 @@ class EndRow:
     """Row weight; ``None``: ``CollocationConfig.boundary_weight``."""
 
 
-_B0_AT0 = np.array([1.0, 4.0, 1.0, 0.0]) / 6.0
-_B1_AT0 = np.array([-0.5, 0.0, 0.5, 0.0])
-_B2_AT0 = np.array([1.0, -2.0, 1.0, 0.0])
 _B0_AT1 = np.array([0.0, 1.0, 4.0, 1.0]) / 6.0
 _B1_AT1 = np.array([0.0, -0.5, 0.0, 0.5])
 _B2_AT1 = np.array([0.0, 1.0, -2.0, 1.0])
-_S = np.array([-2.0, 1.0, -2.0])  # d(c_0, c_1, c_2)/d c_1 after eliminating c_0, c_2
 
 
 def _add_row(
@@ -161,38 +162,151 @@ def _add_row(
 ) -> None:
     """Add the weighted row ``vals . c[col0:col0+4] = target`` to the band normal equations."""
     v = vals * w
-    for i in range(4):
-        for m in range(i, 4):
-            ab[3 - (m - i), col0 + m] += v[i] * v[m]
-        rhs[col0 + i] += v[i] * w * target
+    ab[_ROW_BAND, col0 + _ROW_M] += v[_ROW_I] * v[_ROW_M]
+    rhs[col0 : col0 + 4, : target.size] += np.outer(v * w, target)
+
+
+# the 10 upper entries (i <= m) of a 4x4 row outer product, and their band row 3 - (m - i)
+_ROW_I, _ROW_M = np.triu_indices(4)
+_ROW_BAND = 3 - (_ROW_M - _ROW_I)
+
+
+def _basis_at(u: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """The basis values and their first two u-derivatives at one ``u`` (scalar arithmetic)."""
+    w = 1.0 - u
+    u2 = u * u
+    u3 = u2 * u
+    return (
+        np.array(
+            (w * w * w / 6, (3 * u3 - 6 * u2 + 4) / 6, (-3 * u3 + 3 * u2 + 3 * u + 1) / 6, u3 / 6)
+        ),
+        np.array((-0.5 * w * w, 1.5 * u2 - 2 * u, -1.5 * u2 + u + 0.5, 0.5 * u2)),
+        np.array((w, 3 * u - 2, 1 - 3 * u, u)),
+    )
+
+
+def _misalignment(d: FloatArray, h: FloatArray) -> FloatArray:
+    """Weighted count of the offsets ``d`` (earliest first) that are off the knots ``k h``."""
+    frac = d[None, :] / h[:, None]
+    off = np.abs(frac - np.round(frac)) > 1e-6
+    out: FloatArray = off @ (0.5 ** np.arange(d.size))
+    return out
+
+
+def _aligned_grid(
+    t0: float, t1: float, spacing: float, align: FloatArray, free_end: bool
+) -> tuple[int, float, float]:
+    """``(n, h, delta)`` of a uniform grid with knots ``t0 - delta + i h`` putting most
+    ``align`` times on knots (earlier ones weigh more).
+
+    Fixed end (``delta = 0``, the last knot at ``t1``): ``h = (t1 - t0) / n`` for ``n`` in
+    ``n_min .. 2 n_min`` (ties: the fewest intervals). Free end: ``h`` in
+    ``[spacing / 2, spacing]`` from the first offsets ``d_1`` (then ``delta = 0``) and the
+    differences ``d_i - d_1`` (then the grid is shifted, ``0 <= delta < h``, so that ``d_1``
+    is a knot and ``t0`` lies inside the first interval), ``n`` covering ``t1`` (ties: the
+    largest ``h``, then ``delta = 0``).
+    """
+    T = t1 - t0
+    n_min = max(1, math.ceil(T / spacing - 1e-9))
+    d = align[(align > t0 + 1e-3 * spacing) & (align < t1 - 1e-9)] - t0
+    if d.size == 0:
+        return n_min, T / n_min, 0.0
+    wts = 0.5 ** np.arange(d.size)
+    if not free_end:
+        n = np.arange(n_min, 2 * n_min + 1)
+        frac = d[None, :] * (n[:, None] / T)
+        score = (np.abs(frac - np.round(frac)) > 1e-6) @ wts
+        best = int(n[int(np.argmin(score))])
+        return best, T / best, 0.0
+    cands = [T / n_min]
+    for base in (d[0], *(d[1:3] - d[0])):
+        k = np.arange(max(1, math.ceil(base / spacing - 1e-9)), math.floor(2 * base / spacing) + 1)
+        cands.extend(base / k)
+    h = np.array(cands)
+    delta = np.mod(-d[0], h)  # knots at d_1 - m h
+    delta[(delta > h - 1e-9) | (delta < 1e-9)] = 0.0
+    delta[0] = 0.0  # the plain grid
+    frac = (d[None, :] + delta[:, None]) / h[:, None]
+    score = (np.abs(frac - np.round(frac)) > 1e-6) @ wts - 1e-9 * h + 1e-12 * (delta > 0)
+    i = int(np.argmin(score))
+    hb, db = float(h[i]), float(delta[i])
+    return max(1, math.ceil((T + db) / hb - 1e-9)), hb, db
+
+
+@functools.lru_cache(maxsize=16)
+def _gauss_basis(p: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Gauss-Legendre nodes on [0, 1] and the basis values and second derivatives (in u)
+    there (read-only, cached)."""
+    x, _ = np.polynomial.legendre.leggauss(p)
+    u: FloatArray = 0.5 * (x + 1.0)
+    out = (u, bspline_basis(u, 0), bspline_basis(u, 2))
+    for arr in out:
+        arr.setflags(write=False)
+    return out
+
+
+# band storage (upper, 3 super-diagonals) -> dense 6x6 block: G[r, c] = ab[3 + r - c, c]
+_BLK_R, _BLK_C = np.triu_indices(6)
+_BLK_SEL = _BLK_C - _BLK_R <= 3
+_BLK_R, _BLK_C = _BLK_R[_BLK_SEL], _BLK_C[_BLK_SEL]
 
 
 class CollocationGrid:
     """Knots and collocation points for ``[t0, t1]``; :meth:`solve` for given coefficients.
 
-    ``n = ceil((t1 - t0) / knot_spacing)`` uniform intervals of ``h = (t1 - t0) / n``; ``points``
-    holds the ``n * points_per_interval`` collocation times (interval-major, increasing), at
-    which the caller evaluates ``a``, ``b`` and ``r``.
+    ``n >= ceil((t1 - t0) / knot_spacing)`` uniform intervals of ``h = (t1 - t0) / n``;
+    ``points`` holds the ``n * points_per_interval`` collocation times (Gauss-Legendre points
+    per interval, interval-major, increasing, all ``>= t0``), at which the caller evaluates
+    ``a``, ``b`` and ``r``.
+
+    ``align``: times inside ``(t0, t1)`` that should fall on knots, earliest first (e.g. the
+    kinks of a piecewise-linear ZMP: a cubic spline's ``x''`` is linear between knots, so a
+    kink between knots costs a ZMP error of about ``slope change * h / 8``). With a fixed end,
+    of ``n_min .. 2 n_min`` intervals the count aligning the most of them is taken (earlier
+    ones weigh more; ties: the fewest intervals). With ``free_end`` the spacing is chosen
+    from the first kinks (``h in [knot_spacing / 2, knot_spacing]``), the knots may be
+    shifted (first knot :attr:`knot0` ``<= t0``, ``t0`` inside the first interval, whose
+    collocation points are then spread over ``[t0, knot0 + h]``) and the grid may end after
+    ``t1`` by less than one interval (:attr:`t1` is the actual end). This keeps kinks on
+    knots when replanning at any time (e.g. every cycle in the glide phase).
     """
 
-    def __init__(self, t0: float, t1: float, config: CollocationConfig) -> None:
+    def __init__(
+        self,
+        t0: float,
+        t1: float,
+        config: CollocationConfig,
+        align: Sequence[float] = (),
+        free_end: bool = False,
+    ) -> None:
         if not t1 > t0:
             raise ValueError(f"need t1 > t0, got [{t0}, {t1}]")
         self.t0 = float(t0)
-        self.t1 = float(t1)
         self.config = config
-        n = max(1, math.ceil((t1 - t0) / config.knot_spacing - 1e-9))
-        self.n = n
-        self.h = (t1 - t0) / n
+        n, h, delta = _aligned_grid(
+            self.t0, float(t1), config.knot_spacing, np.asarray(align, dtype=np.float64), free_end
+        )
+        self.n, self.h = n, h
+        self.knot0 = self.t0 - delta
+        """The first knot (``t0`` unless the grid is shifted for alignment)."""
+        self.u0 = delta / h
+        """``t0`` in the first interval's local coordinate, in [0, 1)."""
+        self.t1 = float(t1) if not free_end else self.knot0 + n * h
         p = config.points_per_interval
         self.p = p
-        x, _ = np.polynomial.legendre.leggauss(p)
-        self.u: FloatArray = 0.5 * (x + 1.0)
-        self.points: FloatArray = self.t0 + (np.arange(n)[:, None] + self.u[None, :]).reshape(
-            -1
-        ) * self.h
-        self._B0 = bspline_basis(self.u, 0)  # (p, 4)
-        self._B2 = bspline_basis(self.u, 2) / self.h**2
+        ug, B0, B2 = _gauss_basis(p)
+        u = np.broadcast_to(ug, (n, p)).copy()
+        self._B0 = B0  # (p, 4), regular intervals
+        self._B2 = B2 / h**2
+        if self.u0 > 0.0:  # the first interval: points only from t0 on
+            u[0] = self.u0 + (1.0 - self.u0) * ug
+            self._B0_first = bspline_basis(u[0], 0)
+            self._B2_first = bspline_basis(u[0], 2) / h**2
+        else:
+            self._B0_first, self._B2_first = self._B0, self._B2
+        self.u: FloatArray = u
+        """Local coordinates of the collocation points, ``(n, p)``."""
+        self.points: FloatArray = self.knot0 + (np.arange(n)[:, None] + u).reshape(-1) * h
 
     @property
     def n_coeffs(self) -> int:
@@ -212,6 +326,7 @@ class CollocationGrid:
         x1: ArrayLike | None = None,
         v1: ArrayLike | None = None,
         end_rows: Sequence[EndRow] = (),
+        free: ArrayLike | None = None,
     ) -> SplineTrajectory:
         """Least-squares collocation solution (module doc).
 
@@ -225,6 +340,10 @@ class CollocationGrid:
             x1, v1: optional soft terminal position / velocity ``(k,)``, weight
                 ``boundary_weight``.
             end_rows: further soft terminal rows.
+            free: optional ``(m, q)`` columns ``rho_l``: the right sides become
+                ``r_k + sum_l C[l, k] rho_l`` with the ``C`` (q, k) free, found in the same
+                least-squares problem (bordered normal equations, Schur complement; see
+                :meth:`solve_free`).
 
         Returns:
             The spline, ``k`` components (1 for a 1-D ``r``).
@@ -232,6 +351,45 @@ class CollocationGrid:
         Raises:
             numpy.linalg.LinAlgError: the rows do not determine the spline (e.g. one point
                 per interval and no terminal row).
+        """
+        return self.solve_free(
+            a,
+            b,
+            r,
+            x0,
+            v0,
+            weights=weights,
+            acc0=acc0,
+            acc_weight=acc_weight,
+            x1=x1,
+            v1=v1,
+            end_rows=end_rows,
+            free=free,
+        )[0]
+
+    def solve_free(
+        self,
+        a: ArrayLike,
+        b: ArrayLike,
+        r: ArrayLike,
+        x0: ArrayLike,
+        v0: ArrayLike,
+        *,
+        weights: ArrayLike | None = None,
+        acc0: ArrayLike | None = None,
+        acc_weight: float | None = None,
+        x1: ArrayLike | None = None,
+        v1: ArrayLike | None = None,
+        end_rows: Sequence[EndRow] = (),
+        free: ArrayLike | None = None,
+    ) -> tuple[SplineTrajectory, FloatArray]:
+        """:meth:`solve`, also returning the free right-side parameters ``C`` (q, k).
+
+        With ``free`` columns the unknowns are the spline ``z`` and ``C``; the normal
+        equations are bordered, ``[G g; g^T Gamma] [z; C] = [f; phi]`` with
+        ``g = -A^T W rho``, ``Gamma = rho^T W rho``; they are solved through the band
+        factorization of ``G``: ``C = (Gamma - g^T G^-1 g)^-1 (phi - g^T G^-1 f)``,
+        ``z = G^-1 (f - g C)``. ``C`` is ``(0, k)`` without free columns.
         """
         n, p, h = self.n, self.p, self.h
         m = n * p
@@ -241,17 +399,23 @@ class CollocationGrid:
         rr = np.asarray(r, dtype=np.float64)
         rr = rr.reshape(m, -1)
         k = rr.shape[1]
+        rho = (
+            np.zeros((m, 0)) if free is None else np.asarray(free, dtype=np.float64).reshape(m, -1)
+        )
+        q = rho.shape[1]
         if weights is not None:
             w = np.asarray(weights, dtype=np.float64).reshape(m)
             aa = aa * w
             bb = bb * w
             rr = rr * w[:, None]
+            rho = rho * w[:, None]
         # rows: V[j, q] . c[j:j+4] = rr[j, q]
         V = aa.reshape(n, p, 1) * self._B2[None] + bb.reshape(n, p, 1) * self._B0[None]
+        V[0] = aa[:p, None] * self._B2_first + bb[:p, None] * self._B0_first
         L = np.einsum("npi,npj->nij", V, V)
-        R = np.einsum("npi,npk->nik", V, rr.reshape(n, p, k))
+        R = np.einsum("npi,npk->nik", V, np.hstack((rr, rho)).reshape(n, p, k + q))
         ab = np.zeros((4, N))
-        rhs = np.zeros((N, k))
+        rhs = np.zeros((N, k + q))  # [A^T W r | A^T W rho]
         for i in range(4):
             rhs[i : i + n] += R[:, i]
             for mm in range(i, 4):
@@ -260,11 +424,18 @@ class CollocationGrid:
         bw = self.config.boundary_weight
 
         def vec(x: ArrayLike) -> FloatArray:
-            return np.broadcast_to(np.asarray(x, dtype=np.float64).reshape(-1), (k,)).copy()
+            xa = np.asarray(x, dtype=np.float64).reshape(-1)
+            if xa.size == k:
+                return xa
+            if xa.size != 1:
+                raise ValueError(f"boundary value of size {xa.size} for {k} right-hand sides")
+            return np.full(k, xa[0])
+
+        N0, N1, N2 = _basis_at(self.u0)
 
         if acc0 is not None:
             wa = bw if acc_weight is None else acc_weight
-            _add_row(ab, rhs, 0, _B2_AT0 / h**2, vec(acc0), wa)
+            _add_row(ab, rhs, 0, N2 / h**2, vec(acc0), wa)
         c_end = n - 1
         if x1 is not None:
             _add_row(ab, rhs, c_end, _B0_AT1, vec(x1), bw)
@@ -272,38 +443,68 @@ class CollocationGrid:
             _add_row(ab, rhs, c_end, _B1_AT1 / h, vec(v1), bw)
         for row in end_rows:
             vals = row.pos * _B0_AT1 + (row.vel / h) * _B1_AT1 + (row.acc / h**2) * _B2_AT1
-            _add_row(ab, rhs, c_end, vals, vec(row.target), bw if row.weight is None else row.weight)
+            _add_row(
+                ab, rhs, c_end, vals, vec(row.target), bw if row.weight is None else row.weight
+            )
+        rhs, g_full = rhs[:, :k], -rhs[:, k:]  # boundary rows carry no free parameter
 
-        # eliminate the hard conditions: c0 = 3 x0 - 2 c1 - h v0, c2 = 3 x0 - 2 c1 + h v0
-        p0 = vec(x0)
-        q0 = vec(v0)
-        s00 = 3.0 * p0 - h * q0
-        s02 = 3.0 * p0 + h * q0
+        # hard conditions at t0 (u0 in the first interval): eliminate the coefficient pair
+        # e = (a, a+1) (a = 0 for u0 <= 1/2, else 1: the better conditioned 2x2 block) by
+        # c_e = s0 + B c_f, f the other two of c_0..c_3; unknowns z = (c_f, c_4, c_5, ...)
+        u0 = self.u0
+        e0 = 0 if u0 <= 0.5 else 1
+        el = [e0, e0 + 1]
+        fr = [i for i in range(4) if i not in el]
+        N1 = N1 / h
+        m00, m01, m10, m11 = N0[el[0]], N0[el[1]], N1[el[0]], N1[el[1]]
+        det = m00 * m11 - m01 * m10
+        Minv = np.array([[m11, -m01], [-m10, m00]]) / det
+        B = -Minv @ np.array([N0[fr], N1[fr]])  # (2, 2)
+        s0 = Minv @ np.stack([vec(x0), vec(v0)])  # (2, k)
         nb = min(N, 6)
-        G = np.zeros((nb, nb))
-        for rI in range(nb):
-            for cI in range(rI, min(rI + 4, nb)):
-                G[rI, cI] = G[cI, rI] = ab[3 + rI - cI, cI]
-        Gs0 = np.outer(G[:, 0], s00) + np.outer(G[:, 2], s02)  # (nb, k): G s0, rows 0..nb-1
+        G6 = np.zeros((6, 6))
+        sel = _BLK_C < nb
+        rI, cI = _BLK_R[sel], _BLK_C[sel]
+        G6[rI, cI] = G6[cI, rI] = ab[3 + rI - cI, cI]
+        G = G6[:nb, :nb]
+        Gs0 = G[:, el] @ s0  # G s0 in rows 0..nb-1 (all its non-zero rows)
         nr = N - 2
+        keep = np.array(fr + list(range(4, N)))
+        Sd = np.zeros((nb, nb - 2))  # c[0:nb] = Sd z[0:nb-2] + (s0 on el)
+        Sd[keep[: nb - 2], np.arange(nb - 2)] = 1.0
+        Sd[el[0], :2] = B[0]
+        Sd[el[1], :2] = B[1]
+        R = Sd.T @ G @ Sd  # the reduced matrix's top-left block (exact for z < 4)
         abr = np.zeros((4, nr))
-        abr[:, 1:] = ab[:, 3:]
-        abr[3, 0] = _S @ G[:3, :3] @ _S
-        for j in range(1, min(4, nr)):
-            abr[3 - j, j] = _S @ G[:3, j + 2]
-        for j in range(min(3, nr)):
-            abr[: 3 - j, j] = 0.0
-        rhsr = np.empty((nr, k))
-        rhsr[1:] = rhs[3:]
-        rhsr[1 : nb - 2] -= Gs0[3:nb]
-        rhsr[0] = _S @ (rhs[:3] - Gs0[:3])
-        z = solveh_banded(abr, rhsr, check_finite=False)
+        abr[:, 4:] = ab[:, 6:]
+        for j in range(min(4, nr)):
+            for i in range(j + 1):
+                abr[3 - (j - i), j] = R[i, j]
+
+        def reduce(v: FloatArray) -> FloatArray:
+            out = v[keep]
+            out[:2] += B.T @ v[el]
+            return out
+
+        vr = rhs.copy()
+        vr[:nb] -= Gs0
+        rhsr = np.empty((nr, k + q))  # [f | g] reduced
+        rhsr[:, :k] = reduce(vr)
+        rhsr[:, k:] = reduce(g_full)
+        sol = solveh_banded(abr, rhsr, check_finite=False)
+        z = sol[:, :k]
+        C = np.zeros((q, k))
+        if q:
+            gr = rhsr[:, k:]
+            Yg = sol[:, k:]
+            gamma = rho.T @ rho
+            phi = -rho.T @ rr - g_full[el].T @ s0
+            C = np.linalg.solve(gamma - gr.T @ Yg, phi - gr.T @ z)
+            z = z - Yg @ C
         c = np.empty((N, k))
-        c[1] = z[0]
-        c[3:] = z[1:]
-        c[0] = s00 - 2.0 * z[0]
-        c[2] = s02 - 2.0 * z[0]
-        return SplineTrajectory(self.t0, h, c)
+        c[keep] = z
+        c[el] = s0 + B @ z[:2]
+        return SplineTrajectory(self.knot0, h, c), C
 
 
 Coefficient = Callable[[FloatArray], ArrayLike] | float

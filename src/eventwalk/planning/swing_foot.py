@@ -25,6 +25,8 @@ from numpy.typing import ArrayLike, NDArray
 
 FloatArray = NDArray[np.float64]
 
+_POW6 = np.arange(6.0)
+
 
 def quintic_coeffs(
     p0: ArrayLike,
@@ -98,6 +100,13 @@ class PiecewiseQuintic:
         self.duration = float(b[-1])
         self._blist = [float(x) for x in b]
         self._end = tuple(x.copy() for x in quintic_eval(c[-1], b[-1] - b[-2]))
+        # [position | velocity | acceleration] coefficients on the powers tau^0..tau^5
+        d = c.shape[2]
+        full = np.zeros((c.shape[0], 6, 3 * d))
+        full[:, :, :d] = c
+        full[:, :5, d : 2 * d] = c[:, 1:] * np.arange(1.0, 6.0)[None, :, None]
+        full[:, :4, 2 * d :] = c[:, 2:] * np.array([2.0, 6.0, 12.0, 20.0])[None, :, None]
+        self._full = full
         for arr in (self.breaks, self.coeffs):
             arr.setflags(write=False)
 
@@ -105,24 +114,35 @@ class PiecewiseQuintic:
         """Position, velocity, acceleration at local time ``tau`` (scalar: (d,); (m,): (m, d))."""
         if np.ndim(tau) == 0:
             return self.eval_scalar(float(np.asarray(tau)))
-        t = np.clip(np.asarray(tau, dtype=np.float64), 0.0, self.duration)
-        i = np.clip(np.searchsorted(self.breaks, t, side="right") - 1, 0, len(self._blist) - 2)
-        s = t - self.breaks[i]
-        s2 = s * s
-        s3 = s2 * s
-        one = np.ones_like(s)
-        zero = np.zeros_like(s)
-        c = self.coeffs[i]  # (m, 6, d)
-        P = np.stack([one, s, s2, s3, s2 * s2, s3 * s2], axis=-1)
-        V = np.stack([zero, one, 2.0 * s, 3.0 * s2, 4.0 * s3, 5.0 * s2 * s2], axis=-1)
-        A = np.stack([zero, zero, 2.0 * one, 6.0 * s, 12.0 * s2, 20.0 * s3], axis=-1)
-        pos = np.einsum("mk,mkd->md", P, c)
-        vel = np.einsum("mk,mkd->md", V, c)
-        acc = np.einsum("mk,mkd->md", A, c)
-        late = np.asarray(tau) > self.duration
+        ta = np.asarray(tau, dtype=np.float64)
+        t = np.minimum(np.maximum(ta, 0.0), self.duration)
+        if self.coeffs.shape[0] == 1:
+            out = (t[:, None] ** _POW6) @ self._full[0]
+        else:
+            i = np.searchsorted(self.breaks[1:-1], t, side="right")
+            P = (t - self.breaks[i])[:, None] ** _POW6
+            out = np.einsum("mk,mkd->md", P, self._full[i])
+        d = self.dim
+        pos, vel, acc = out[:, :d], out[:, d : 2 * d], out[:, 2 * d :]
+        late = ta > self.duration
         if np.any(late):
             pos[late], vel[late], acc[late] = self._end
         return pos, vel, acc
+
+    def eval_sorted(self, tau: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """:meth:`eval` for increasing ``tau`` of shape ``(m,)``: one product per piece."""
+        t = np.minimum(np.maximum(tau, 0.0), self.duration)
+        d = self.dim
+        out = np.empty((t.size, 3 * d))
+        cuts = [0, *np.searchsorted(t, self.breaks[1:-1], side="left").tolist(), t.size]
+        for i in range(len(cuts) - 1):
+            lo, hi = cuts[i], cuts[i + 1]
+            if hi > lo:
+                out[lo:hi] = ((t[lo:hi] - self._blist[i])[:, None] ** _POW6) @ self._full[i]
+        late = tau > self.duration
+        if late[-1:].any():
+            out[late] = np.concatenate(self._end)
+        return out[:, :d], out[:, d : 2 * d], out[:, 2 * d :]
 
     def eval_scalar(self, tau: float) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Fast path of :meth:`eval` for one time (a handful of small NumPy operations)."""

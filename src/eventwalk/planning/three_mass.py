@@ -127,9 +127,7 @@ def ode_rhs(
     return r
 
 
-def zmp_error_weight(
-    params: ThreeMassParams, zdd_b: ArrayLike, zdd_feet: ArrayLike
-) -> FloatArray:
+def zmp_error_weight(params: ThreeMassParams, zdd_b: ArrayLike, zdd_feet: ArrayLike) -> FloatArray:
     """``m_b / sum_i m_i (zdd_i + g)``: ODE residual -> ZMP error (shape ``S``)."""
     g = params.g
     den = params.m_body * (np.asarray(zdd_b, dtype=np.float64) + g)

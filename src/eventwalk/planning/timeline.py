@@ -210,7 +210,18 @@ class Timeline:
         self._reindex()
 
     def _reindex(self) -> None:
-        self._starts = [s.t0 for s in self.segments]
+        """Refresh the search list, the height blends and the packed per-segment arrays."""
+        segs = self.segments
+        self._starts = [s.t0 for s in segs]
+        self._starts_arr = np.array(self._starts)
+        self._pk_t0 = self._starts_arr
+        self._pk_inv_d = np.array(
+            [1.0 / (s.ramp_t1 - s.t0) if s.ramp_t1 > s.t0 else np.inf for s in segs]
+        )
+        self._pk_zmp0 = np.array([s.zmp0 for s in segs])
+        self._pk_dzmp = np.array([s.dzmp for s in segs])
+        self._pk_zp = np.array([(s.zp0, s.zp1 - s.zp0, s.load0, s.load1 - s.load0) for s in segs])
+        self._pk_feet = np.array([(s.left, s.right) for s in segs])  # (n_seg, 2, 3)
         self._blends = [
             (s.t0, s.blend_t1, s.height_to - s.height_from)
             for s in self.segments
@@ -290,6 +301,18 @@ class Timeline:
     def segment_at(self, t: float) -> Segment:
         return self.segments[self.index_at(t)]
 
+    def kinks(self, t0: float, t1: float) -> list[float]:
+        """Times in ``(t0, t1)`` where the references kink (segment boundaries, ramp ends,
+        ZMP override breakpoints), increasing."""
+        out: set[float] = set()
+        for seg in self.segments[self.index_at(t0) :]:
+            if seg.t0 >= t1:
+                break
+            out.update(x for x in (seg.t0, seg.ramp_t1, seg.t1) if t0 < x < t1)
+            if seg.zmp_override is not None:
+                out.update(float(x) for x in seg.zmp_override.times if t0 < x < t1)
+        return sorted(out)
+
     def step_start(self, step: int) -> float:
         """Start of step ``step`` (its DSP)."""
         for seg in self.segments:
@@ -340,46 +363,43 @@ class Timeline:
         return z, zd, zdd
 
     def evaluate(self, t: ArrayLike) -> References:
-        """All references at the increasing times ``t`` (m,), vectorized per segment."""
+        """All references at the increasing times ``t`` (m,), vectorized over the segments."""
         ts = np.asarray(t, dtype=np.float64).reshape(-1)
+        segs = self.segments
+        idx = np.searchsorted(self._starts_arr, ts, side="right") - 1
+        np.maximum(idx, 0, out=idx)
+        s = (ts - self._pk_t0[idx]) * self._pk_inv_d[idx]
+        s = np.nan_to_num(s, nan=1.0)  # zero-length ramps: at their end
+        np.clip(s, 0.0, 1.0, out=s)
+        zmp = self._pk_zmp0[idx] + s[:, None] * self._pk_dzmp[idx]
+        zp = self._pk_zp[idx]
+        zmp_h = zp[:, 0] + s * zp[:, 1]
+        load = zp[:, 2] + s * zp[:, 3]
+        feet_pos = self._pk_feet[idx].transpose(1, 0, 2).copy()  # (2, m, 3)
         m = ts.size
-        zmp = np.empty((m, 2))
-        zmp_h = np.empty(m)
-        load = np.empty(m)
-        feet_pos = np.empty((2, m, 3))
         feet_vel = np.zeros((2, m, 3))
         feet_acc = np.zeros((2, m, 3))
-        segs = self.segments
-        last = len(segs) - 1
-        i = self.index_at(float(ts[0])) if m else last + 1
-        lo = 0
-        while lo < m and i <= last:
-            seg = segs[i]
-            hi = m if i == last else int(np.searchsorted(ts, seg.t1, side="left"))
-            if hi > lo:
-                tt = ts[lo:hi]
-                d = seg.ramp_t1 - seg.t0
-                s = np.clip((tt - seg.t0) / d, 0.0, 1.0) if d > 0 else np.ones(hi - lo)
+        if m:
+            i0, i1 = int(idx[0]), int(idx[-1])
+            bounds = np.searchsorted(idx, np.arange(i0, i1 + 2), side="left")
+            for i in range(i0, i1 + 1):
+                lo, hi = int(bounds[i - i0]), int(bounds[i - i0 + 1])
+                if hi <= lo:
+                    continue
+                seg = segs[i]
                 if seg.zmp_override is not None:
-                    zmp[lo:hi] = seg.zmp_override.eval(tt)
-                else:
-                    zmp[lo:hi] = seg.zmp0 + s[:, None] * seg.dzmp
-                zmp_h[lo:hi] = seg.zp0 + s * (seg.zp1 - seg.zp0)
-                load[lo:hi] = seg.load0 + s * (seg.load1 - seg.load0)
-                feet_pos[0, lo:hi] = seg.left
-                feet_pos[1, lo:hi] = seg.right
-                if seg.kind == "SSP" and seg.swing_traj is not None:
-                    f = 0 if seg.swing == "l" else 1
-                    ov = seg.swing_override
-                    cut = hi if ov is None else lo + int(np.searchsorted(tt, ov[0], side="left"))
-                    if cut > lo:
-                        p, v, a = seg.swing_traj.eval(ts[lo:cut] - seg.t0)
-                        feet_pos[f, lo:cut], feet_vel[f, lo:cut], feet_acc[f, lo:cut] = p, v, a
-                    if ov is not None and hi > cut:
-                        p, v, a = ov[1].eval(ts[cut:hi] - ov[0])
-                        feet_pos[f, cut:hi], feet_vel[f, cut:hi], feet_acc[f, cut:hi] = p, v, a
-            lo = hi
-            i += 1
+                    zmp[lo:hi] = seg.zmp_override.eval(ts[lo:hi])
+                if seg.kind != "SSP" or seg.swing_traj is None:
+                    continue
+                f = 0 if seg.swing == "l" else 1
+                ov = seg.swing_override
+                cut = hi if ov is None else lo + int(np.searchsorted(ts[lo:hi], ov[0], side="left"))
+                if cut > lo:
+                    p, v, a = seg.swing_traj.eval_sorted(ts[lo:cut] - seg.t0)
+                    feet_pos[f, lo:cut], feet_vel[f, lo:cut], feet_acc[f, lo:cut] = p, v, a
+                if ov is not None and hi > cut:
+                    p, v, a = ov[1].eval_sorted(ts[cut:hi] - ov[0])
+                    feet_pos[f, cut:hi], feet_vel[f, cut:hi], feet_acc[f, cut:hi] = p, v, a
         zs, _, zsdd = self.support_height(ts)
         return References(ts, zmp, zmp_h, feet_pos, feet_vel, feet_acc, zs, zsdd, load)
 
@@ -459,7 +479,9 @@ class Timeline:
         seg.zmp_override = zmp
         return seg
 
-    def stop_swing(self, t: float, duration: float, end: ArrayLike | None = None) -> PiecewiseQuintic:
+    def stop_swing(
+        self, t: float, duration: float, end: ArrayLike | None = None
+    ) -> PiecewiseQuintic:
         """Stop the swing foot from its state at ``t`` to rest in ``duration`` (paper eq. 2).
 
         The stop trajectory (:func:`~eventwalk.planning.swing_foot.stop_trajectory`) replaces

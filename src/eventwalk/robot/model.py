@@ -27,19 +27,24 @@ Actuators. One ``position`` actuator per joint, named like the joint:
 ``tau = kp (a - q) - kv qd`` clipped to ``+-torque_limit``, where the activation ``a``
 follows the command through a first-order lag (``timeconst`` = ``ServoParams.time_constant``,
 MuJoCo's ``filterexact`` dynamics; checked to work with 4.0.1). The joint carries the
-rotor ``armature``. With Lola's default servo parameters the joint loops (reflected inertia
-at the zero pose, robot fixed) have natural frequencies ``sqrt(kp / I) / 2 pi`` of about
-18-25 Hz for hip, knee and ankle (damping ratio 0.5-0.8), 25 Hz for the toe, 9-20 Hz for
-pelvis, arms and head, behind the 2 ms motor lag (a corner at 80 Hz);
+rotor ``armature``. Servo bandwidth with Lola's default servo parameters, per joint
+``sqrt(kp / I) / 2 pi`` with ``I`` the joint's own inertia plus armature at the zero pose (the
+rest of the robot held still) and damping ratio ``kv / (2 sqrt(kp I))``: hip yaw 27 Hz
+(0.85), hip roll/pitch 13.5 Hz (0.42; they swing the whole leg), knee 21 Hz (0.67), ankle
+and toe 31-32 Hz (1.0), pelvis yaw 25 Hz, pelvis roll 7 Hz (0.23; it swings both legs),
+arms 12-20 Hz, head 16-21 Hz; all behind the 2 ms motor lag (a corner at 80 Hz). Standing,
+the ankle servos carry the whole body: its sway on them is a lightly damped 2-5 Hz mode.
 :func:`servo_bandwidths` computes them for any parameter set.
 
 Contacts. Only robot-versus-world contacts exist (robot geoms ``contype=1 conaffinity=0``,
-world geoms ``contype=0 conaffinity=1``): no self-collision. Every robot geom collides with the
-ground and the terrain; the two sole boxes per foot (``{s}_sole_heel`` on the foot,
-``{s}_sole_toe`` on the toe) are the only ones that may (see :func:`sole_geom_names`). The
-world geoms have contact priority 1, so a contact takes the world geom's friction (the
-terrain box's own) and the contact softness ``solref = (contact_timeconst,
-contact_dampratio)``, ``solimp = SOLIMP``: a 60 kg robot standing sinks well under 1 mm.
+world geoms ``contype=0 conaffinity=1``): no self-collision. Every robot geom (but the
+visual-only ankle cylinders) can touch the ground and the terrain, so that falls are seen;
+the two sole boxes per foot (``{s}_sole_heel`` on the foot, ``{s}_sole_toe`` on the toe, see
+:func:`sole_geom_names`) are the only ones that should. The world geoms have contact
+priority 1, so a contact takes the world geom's friction (the terrain box's own) and the
+contact softness ``solref = (contact_timeconst, contact_dampratio)``, ``solimp = SOLIMP``
+(a standing robot sinks about 0.2 mm); elliptic friction cones, condim 3, box soles give
+four contact points each on a plane.
 
 Sensors. ``jointpos``/``jointvel`` per joint (``q_{joint}``, ``qd_{joint}``); per foot a
 ``force`` and ``torque`` sensor on site ``{s}_ft`` (in the foot body, ``ft_sensor_height``
@@ -104,7 +109,9 @@ def _cyl_inertia(m: float, r: float, length: float) -> tuple[float, float, float
     return (i_t, i_t, 0.5 * m * r * r)
 
 
-def _inertial(body: ET.Element, mass: float, pos: Sequence[float], inertia: Sequence[float]) -> None:
+def _inertial(
+    body: ET.Element, mass: float, pos: Sequence[float], inertia: Sequence[float]
+) -> None:
     ET.SubElement(body, "inertial", pos=_f(*pos), mass=_f(mass), diaginertia=_f(*inertia))
 
 
@@ -119,11 +126,13 @@ def _joint(body: ET.Element, name: str, params: RobotParams) -> None:
         range=_f(lo, hi),
         limited="true",
         armature=_f(params.servo(name).armature),
+        actuatorfrcrange=_f(-params.servo(name).torque_limit, params.servo(name).torque_limit),
+        actuatorfrclimited="true",
     )
 
 
 def _geom(body: ET.Element, name: str, **attrs: str) -> ET.Element:
-    return ET.SubElement(body, "geom", name=name, **attrs)
+    return ET.SubElement(body, "geom", {"name": name, **attrs})
 
 
 def sole_geom_names(side: str) -> tuple[str, str]:
@@ -148,8 +157,14 @@ def _leg(parent: ET.Element, side: str, params: RobotParams) -> None:
     b = ET.SubElement(parent, "body", name=n + "hip_yaw_link", pos=_f(0, hip_y, -p.pelvis_to_hip))
     _inertial(b, p.mass_hip_yaw, (0, 0, 0.04), _box_inertia(p.mass_hip_yaw, 0.08, 0.08, 0.08))
     _joint(b, n + "hip_yaw", p)
-    _geom(b, n + "hip_yaw_geom", type="cylinder", size=_f(0.04, 0.03), pos=_f(0, 0, 0.045),
-          rgba="0.35 0.35 0.4 1")
+    _geom(
+        b,
+        n + "hip_yaw_geom",
+        type="cylinder",
+        size=_f(0.04, 0.03),
+        pos=_f(0, 0, 0.045),
+        rgba="0.35 0.35 0.4 1",
+    )
 
     b = ET.SubElement(b, "body", name=n + "hip_roll_link")
     _inertial(b, p.mass_hip_roll, (0, 0, 0), _box_inertia(p.mass_hip_roll, 0.1, 0.1, 0.1))
@@ -160,22 +175,42 @@ def _leg(parent: ET.Element, side: str, params: RobotParams) -> None:
     b = ET.SubElement(b, "body", name=n + "thigh")
     _inertial(b, p.mass_thigh, (0, 0, -0.4 * lt), _cyl_inertia(p.mass_thigh, 0.06, lt))
     _joint(b, n + "hip_pitch", p)
-    _geom(b, n + "thigh_geom", type="capsule", size=_f(0.055),
-          fromto=_f(0, 0, -0.06, 0, 0, -lt + 0.06), rgba="0.8 0.8 0.85 1")
+    _geom(
+        b,
+        n + "thigh_geom",
+        type="capsule",
+        size=_f(0.055),
+        fromto=_f(0, 0, -0.06, 0, 0, -lt + 0.06),
+        rgba="0.8 0.8 0.85 1",
+    )
 
     ls = p.shank_length
     b = ET.SubElement(b, "body", name=n + "shank", pos=_f(0, 0, -lt))
     _inertial(b, p.mass_shank, (0, 0, -0.4 * ls), _cyl_inertia(p.mass_shank, 0.045, ls))
     _joint(b, n + "knee", p)
-    _geom(b, n + "shank_geom", type="capsule", size=_f(0.045),
-          fromto=_f(0, 0, -0.04, 0, 0, -ls + 0.07), rgba="0.8 0.8 0.85 1")
+    _geom(
+        b,
+        n + "shank_geom",
+        type="capsule",
+        size=_f(0.045),
+        fromto=_f(0, 0, -0.04, 0, 0, -ls + 0.07),
+        rgba="0.8 0.8 0.85 1",
+    )
 
     b = ET.SubElement(b, "body", name=n + "ankle_link", pos=_f(0, 0, -ls))
     _inertial(b, p.mass_ankle, (0, 0, 0), _box_inertia(p.mass_ankle, 0.05, 0.05, 0.05))
     _joint(b, n + "ankle_pitch", p)
     # inside the foot's housing: visual only
-    _geom(b, n + "ankle_geom", type="cylinder", size=_f(0.025, 0.035), euler=_f(math.pi / 2, 0, 0),
-          contype="0", conaffinity="0", rgba="0.35 0.35 0.4 1")
+    _geom(
+        b,
+        n + "ankle_geom",
+        type="cylinder",
+        size=_f(0.025, 0.035),
+        euler=_f(math.pi / 2, 0, 0),
+        contype="0",
+        conaffinity="0",
+        rgba="0.35 0.35 0.4 1",
+    )
 
     # the foot: origin at the ankle point, sole bottom ankle_height below
     ha = p.ankle_height
@@ -186,30 +221,70 @@ def _leg(parent: ET.Element, side: str, params: RobotParams) -> None:
     t = p.sole_thickness
     foot = ET.SubElement(b, "body", name=n + "foot")
     heel_cx = 0.5 * (x_back + x_toe)
-    _inertial(foot, p.mass_foot, (heel_cx, 0, -0.6 * ha),
-              _box_inertia(p.mass_foot, heel_len, w, 0.8 * ha))
+    _inertial(
+        foot, p.mass_foot, (heel_cx, 0, -0.6 * ha), _box_inertia(p.mass_foot, heel_len, w, 0.8 * ha)
+    )
     _joint(foot, n + "ankle_roll", p)
     sole_heel, sole_toe = sole_geom_names(side)
-    _geom(foot, sole_heel, type="box", size=_f(heel_len / 2, w / 2, t / 2),
-          pos=_f(heel_cx, 0, -ha + t / 2), **{"class": "sole"})
+    _geom(
+        foot,
+        sole_heel,
+        type="box",
+        size=_f(heel_len / 2, w / 2, t / 2),
+        pos=_f(heel_cx, 0, -ha + t / 2),
+        **{"class": "sole"},
+    )
     housing_h = ha - t - 0.025
-    _geom(foot, n + "foot_housing", type="box", size=_f(0.045, 0.045, housing_h / 2),
-          pos=_f(0, 0, -ha + t + housing_h / 2), rgba="0.35 0.35 0.4 1")
-    ET.SubElement(foot, "site", name=n + "ft", pos=_f(0, 0, -(ha - p.ft_sensor_height)),
-                  size=_f(0.01), rgba="1 0.5 0 1")
+    _geom(
+        foot,
+        n + "foot_housing",
+        type="box",
+        size=_f(0.045, 0.045, housing_h / 2),
+        pos=_f(0, 0, -ha + t + housing_h / 2),
+        rgba="0.35 0.35 0.4 1",
+    )
+    ET.SubElement(
+        foot,
+        "site",
+        name=n + "ft",
+        pos=_f(0, 0, -(ha - p.ft_sensor_height)),
+        size=_f(0.01),
+        rgba="1 0.5 0 1",
+    )
     mz = TOUCH_SITE_MARGIN
-    ET.SubElement(foot, "site", name=n + "heel_touch", type="box",
-                  pos=_f(heel_cx, 0, -ha), size=_f(heel_len / 2 + 0.002, w / 2 + 0.002, mz),
-                  rgba="0 1 0 0.3", group="4")
+    ET.SubElement(
+        foot,
+        "site",
+        name=n + "heel_touch",
+        type="box",
+        pos=_f(heel_cx, 0, -ha),
+        size=_f(heel_len / 2 + 0.002, w / 2 + 0.002, mz),
+        rgba="0 1 0 0.3",
+        group="4",
+    )
 
     tl = p.toe_length
     toe = ET.SubElement(foot, "body", name=n + "toe", pos=_f(x_toe, 0, -ha))
     _inertial(toe, p.mass_toe, (tl / 2, 0, t / 2), _box_inertia(p.mass_toe, tl, w, t))
     _joint(toe, n + "toe", p)
-    _geom(toe, sole_toe, type="box", size=_f(tl / 2, w / 2, t / 2), pos=_f(tl / 2, 0, t / 2),
-          **{"class": "sole"})
-    ET.SubElement(toe, "site", name=n + "toe_touch", type="box", pos=_f(tl / 2, 0, 0),
-                  size=_f(tl / 2 + 0.002, w / 2 + 0.002, mz), rgba="0 1 0 0.3", group="4")
+    _geom(
+        toe,
+        sole_toe,
+        type="box",
+        size=_f(tl / 2, w / 2, t / 2),
+        pos=_f(tl / 2, 0, t / 2),
+        **{"class": "sole"},
+    )
+    ET.SubElement(
+        toe,
+        "site",
+        name=n + "toe_touch",
+        type="box",
+        pos=_f(tl / 2, 0, 0),
+        size=_f(tl / 2 + 0.002, w / 2 + 0.002, mz),
+        rgba="0 1 0 0.3",
+        group="4",
+    )
 
 
 def _arm(parent: ET.Element, side: str, params: RobotParams) -> None:
@@ -217,18 +292,34 @@ def _arm(parent: ET.Element, side: str, params: RobotParams) -> None:
     sgn = 1.0 if side == "l" else -1.0
     n = f"{side}_"
     la, lf = p.upper_arm_length, p.forearm_length
-    b = ET.SubElement(parent, "body", name=n + "upper_arm",
-                      pos=_f(0, sgn * p.shoulder_spacing / 2, p.shoulder_height))
+    b = ET.SubElement(
+        parent,
+        "body",
+        name=n + "upper_arm",
+        pos=_f(0, sgn * p.shoulder_spacing / 2, p.shoulder_height),
+    )
     _inertial(b, p.mass_upper_arm, (0, 0, -la / 2), _cyl_inertia(p.mass_upper_arm, 0.04, la))
     _joint(b, n + "shoulder_pitch", p)
     _joint(b, n + "shoulder_roll", p)
-    _geom(b, n + "upper_arm_geom", type="capsule", size=_f(0.04),
-          fromto=_f(0, 0, -0.02, 0, 0, -la + 0.03), rgba="0.8 0.8 0.85 1")
+    _geom(
+        b,
+        n + "upper_arm_geom",
+        type="capsule",
+        size=_f(0.04),
+        fromto=_f(0, 0, -0.02, 0, 0, -la + 0.03),
+        rgba="0.8 0.8 0.85 1",
+    )
     b = ET.SubElement(b, "body", name=n + "forearm", pos=_f(0, 0, -la))
     _inertial(b, p.mass_forearm, (0, 0, -lf / 2), _cyl_inertia(p.mass_forearm, 0.035, lf))
     _joint(b, n + "elbow", p)
-    _geom(b, n + "forearm_geom", type="capsule", size=_f(0.035),
-          fromto=_f(0, 0, -0.02, 0, 0, -lf + 0.035), rgba="0.8 0.8 0.85 1")
+    _geom(
+        b,
+        n + "forearm_geom",
+        type="capsule",
+        size=_f(0.035),
+        fromto=_f(0, 0, -0.02, 0, 0, -lf + 0.035),
+        rgba="0.8 0.8 0.85 1",
+    )
 
 
 def _head(parent: ET.Element, params: RobotParams) -> None:
@@ -245,24 +336,47 @@ def _upper_body(world: ET.Element, params: RobotParams) -> None:
     p = params
     ub = ET.SubElement(world, "body", name="upper_body", pos=_f(0, 0, standing_height(p)))
     trunk = (0.24, 0.34, 0.44)
-    _inertial(ub, p.mass_upper_body, (0, 0, p.upper_body_com_height),
-              _box_inertia(p.mass_upper_body, *trunk))
+    _inertial(
+        ub,
+        p.mass_upper_body,
+        (0, 0, p.upper_body_com_height),
+        _box_inertia(p.mass_upper_body, *trunk),
+    )
     ET.SubElement(ub, "freejoint", name=ROOT_JOINT)
     top = min(p.shoulder_height + 0.03, p.neck_height - 0.01)
     bottom = 0.04
-    _geom(ub, "trunk_geom", type="box", size=_f(0.11, 0.17, (top - bottom) / 2),
-          pos=_f(0, 0, (top + bottom) / 2), rgba="0.8 0.8 0.85 1")
-    _geom(ub, "neck_geom", type="capsule", size=_f(0.03),
-          fromto=_f(0, 0, top, 0, 0, p.neck_height), rgba="0.35 0.35 0.4 1")
-    ET.SubElement(ub, "site", name="imu", pos=_f(0, 0, p.imu_height), size=_f(0.015),
-                  rgba="0 0 1 1")
+    _geom(
+        ub,
+        "trunk_geom",
+        type="box",
+        size=_f(0.11, 0.17, (top - bottom) / 2),
+        pos=_f(0, 0, (top + bottom) / 2),
+        rgba="0.8 0.8 0.85 1",
+    )
+    _geom(
+        ub,
+        "neck_geom",
+        type="capsule",
+        size=_f(0.03),
+        fromto=_f(0, 0, top, 0, 0, p.neck_height),
+        rgba="0.35 0.35 0.4 1",
+    )
+    ET.SubElement(
+        ub, "site", name="imu", pos=_f(0, 0, p.imu_height), size=_f(0.015), rgba="0 0 1 1"
+    )
 
     pelvis = ET.SubElement(ub, "body", name="pelvis")
     _inertial(pelvis, p.mass_pelvis, (0, 0, -0.05), _box_inertia(p.mass_pelvis, 0.16, 0.28, 0.12))
     _joint(pelvis, "pelvis_yaw", p)
     _joint(pelvis, "pelvis_roll", p)
-    _geom(pelvis, "pelvis_geom", type="box", size=_f(0.08, 0.14, 0.035), pos=_f(0, 0, -0.035),
-          rgba="0.35 0.35 0.4 1")
+    _geom(
+        pelvis,
+        "pelvis_geom",
+        type="box",
+        size=_f(0.08, 0.14, 0.035),
+        pos=_f(0, 0, -0.035),
+        rgba="0.35 0.35 0.4 1",
+    )
     for side in SIDES:
         _leg(pelvis, side, p)
     for side in SIDES:
@@ -271,6 +385,13 @@ def _upper_body(world: ET.Element, params: RobotParams) -> None:
 
 
 def _actuators(root: ET.Element, params: RobotParams) -> None:
+    """Per joint a position servo with velocity feedforward (a PD on the tracking error).
+
+    Actuator ``i`` (named like the joint) is the position loop ``kp (a - q)``, ``a`` the
+    command through the motor lag; actuator ``N_JOINTS + i`` (``{joint}_damp``) the velocity
+    loop ``kv (qd_cmd - qd)``. Together ``tau = kp (a - q) + kv (qd_cmd - qd)``, limited to
+    ``+-torque_limit`` by the joint's ``actuatorfrcrange``.
+    """
     act = ET.SubElement(root, "actuator")
     for name in JOINT_NAMES:
         s = params.servo(name)
@@ -279,7 +400,6 @@ def _actuators(root: ET.Element, params: RobotParams) -> None:
             "name": name,
             "joint": name,
             "kp": _f(s.kp),
-            "kv": _f(s.kv),
             "ctrlrange": _f(lo, hi),
             "ctrllimited": "true",
             "forcerange": _f(-s.torque_limit, s.torque_limit),
@@ -287,7 +407,24 @@ def _actuators(root: ET.Element, params: RobotParams) -> None:
         }
         if s.time_constant > 0.0:
             attrs["timeconst"] = _f(s.time_constant)
-        ET.SubElement(act, "position", **attrs)
+        ET.SubElement(act, "position", attrs)
+    for name in JOINT_NAMES:
+        s = params.servo(name)
+        ET.SubElement(
+            act,
+            "general",
+            {
+                "name": f"{name}_damp",
+                "joint": name,
+                "gaintype": "fixed",
+                "gainprm": _f(s.kv),
+                "biastype": "affine",
+                "biasprm": _f(0.0, 0.0, -s.kv),
+                "ctrllimited": "false",
+                "forcerange": _f(-s.torque_limit, s.torque_limit),
+                "forcelimited": "true",
+            },
+        )
 
 
 def _sensors(root: ET.Element) -> None:
@@ -322,8 +459,14 @@ def build_mjcf(
     p = params
     root = ET.Element("mujoco", model="lola")
     ET.SubElement(root, "compiler", angle="radian", autolimits="true")
-    ET.SubElement(root, "option", timestep=_f(physics_dt), integrator="implicitfast",
-                  cone="elliptic", gravity="0 0 -9.81")
+    ET.SubElement(
+        root,
+        "option",
+        timestep=_f(physics_dt),
+        integrator="implicitfast",
+        cone="elliptic",
+        gravity="0 0 -9.81",
+    )
     ET.SubElement(root, "size", memory="8M")
     vis = ET.SubElement(root, "visual")
     ET.SubElement(vis, "global", offwidth="1920", offheight="1080")
@@ -332,34 +475,94 @@ def build_mjcf(
     solref = _f(p.contact_timeconst, p.contact_dampratio)
     solimp = _f(*SOLIMP)
     default = ET.SubElement(root, "default")
-    ET.SubElement(default, "geom", contype="1", conaffinity="0", condim="3",
-                  friction=_f(p.friction, 0.005, 0.0001), solref=solref, solimp=solimp)
+    ET.SubElement(
+        default,
+        "geom",
+        contype="1",
+        conaffinity="0",
+        condim="3",
+        friction=_f(p.friction, 0.005, 0.0001),
+        solref=solref,
+        solimp=solimp,
+    )
     sole = ET.SubElement(default, "default", {"class": "sole"})
     ET.SubElement(sole, "geom", rgba="0.15 0.15 0.15 1")
     world_cls = ET.SubElement(default, "default", {"class": "world"})
-    ET.SubElement(world_cls, "geom", contype="0", conaffinity="1", priority="1",
-                  solref=solref, solimp=solimp)
+    ET.SubElement(
+        world_cls, "geom", contype="0", conaffinity="1", priority="1", solref=solref, solimp=solimp
+    )
 
     asset = ET.SubElement(root, "asset")
-    ET.SubElement(asset, "texture", name="grid", type="2d", builtin="checker", width="512",
-                  height="512", rgb1="0.55 0.6 0.65", rgb2="0.45 0.5 0.55")
-    ET.SubElement(asset, "material", name="grid", texture="grid", texrepeat="2 2",
-                  texuniform="true", reflectance="0.0")
-    ET.SubElement(asset, "texture", name="sky", type="skybox", builtin="gradient",
-                  rgb1="0.7 0.8 0.95", rgb2="0.2 0.25 0.35", width="256", height="256")
+    ET.SubElement(
+        asset,
+        "texture",
+        name="grid",
+        type="2d",
+        builtin="checker",
+        width="512",
+        height="512",
+        rgb1="0.55 0.6 0.65",
+        rgb2="0.45 0.5 0.55",
+    )
+    ET.SubElement(
+        asset,
+        "material",
+        name="grid",
+        texture="grid",
+        texrepeat="2 2",
+        texuniform="true",
+        reflectance="0.0",
+    )
+    ET.SubElement(
+        asset,
+        "texture",
+        name="sky",
+        type="skybox",
+        builtin="gradient",
+        rgb1="0.7 0.8 0.95",
+        rgb2="0.2 0.25 0.35",
+        width="256",
+        height="256",
+    )
     ET.SubElement(asset, "material", name="terrain", rgba="0.75 0.6 0.45 1")
 
     world = ET.SubElement(root, "worldbody")
-    ET.SubElement(world, "light", name="sun", pos="2 -2 5", dir="-0.3 0.3 -1",
-                  directional="true", castshadow="true", diffuse="0.7 0.7 0.7")
-    ET.SubElement(world, "geom", {"name": "ground", "class": "world", "type": "plane",
-                                  "size": "0 0 0.5", "material": "grid",
-                                  "friction": _f(p.friction, 0.005, 0.0001)})
+    ET.SubElement(
+        world,
+        "light",
+        name="sun",
+        pos="2 -2 5",
+        dir="-0.3 0.3 -1",
+        directional="true",
+        castshadow="true",
+        diffuse="0.7 0.7 0.7",
+    )
+    ET.SubElement(
+        world,
+        "geom",
+        {
+            "name": "ground",
+            "class": "world",
+            "type": "plane",
+            "size": "0 0 0.5",
+            "material": "grid",
+            "friction": _f(p.friction, 0.005, 0.0001),
+        },
+    )
     for i, box in enumerate(terrain_boxes):
-        ET.SubElement(world, "geom", {"name": f"terrain_{i}", "class": "world", "type": "box",
-                                      "pos": _f(*box.center), "size": _f(*box.half_size),
-                                      "material": "terrain",
-                                      "friction": _f(box.friction, 0.005, 0.0001)})
+        ET.SubElement(
+            world,
+            "geom",
+            {
+                "name": f"terrain_{i}",
+                "class": "world",
+                "type": "box",
+                "pos": _f(*box.center),
+                "size": _f(*box.half_size),
+                "material": "terrain",
+                "friction": _f(box.friction, 0.005, 0.0001),
+            },
+        )
     _upper_body(world, p)
     _actuators(root, p)
     _sensors(root)
@@ -375,7 +578,7 @@ def compile_model(
     """Compile :func:`build_mjcf`'s XML; checks the joint order against ``JOINT_NAMES``."""
     model = mujoco.MjModel.from_xml_string(build_mjcf(params, terrain_boxes, physics_dt))
     names = tuple(model.joint(i).name for i in range(1, model.njnt))
-    if names != JOINT_NAMES or model.nu != len(JOINT_NAMES):
+    if names != JOINT_NAMES or model.nu != 2 * len(JOINT_NAMES):
         raise RuntimeError(f"model joint order {names} differs from JOINT_NAMES")
     return model
 
@@ -393,7 +596,7 @@ def sensor_slices(model: mujoco.MjModel) -> dict[str, slice]:
 
 
 def joint_slice(model: mujoco.MjModel, prefix: str) -> slice:
-    """The contiguous ``sensordata`` slice of the ``{prefix}_{joint}`` sensors, JOINT_NAMES order."""
+    """The ``sensordata`` slice of the ``{prefix}_{joint}`` sensors, in JOINT_NAMES order."""
     sl = sensor_slices(model)
     first = sl[f"{prefix}_{JOINT_NAMES[0]}"].start
     for i, name in enumerate(JOINT_NAMES):
@@ -448,27 +651,35 @@ def geom_height_extent(model: mujoco.MjModel, data: mujoco.MjData) -> tuple[floa
     return zmin, zmax
 
 
-def servo_bandwidths(model: mujoco.MjModel) -> dict[str, float]:
-    """Natural frequency ``sqrt(kp / I) / 2 pi`` [Hz] of each joint servo.
+def servo_bandwidths(model: mujoco.MjModel) -> dict[str, tuple[float, float]]:
+    """Natural frequency ``sqrt(kp / I) / 2 pi`` [Hz] and damping ratio of each joint servo.
 
     ``I`` is the joint's diagonal of the mass matrix at ``qpos0`` (links plus armature, the
-    rest of the robot held fixed).
+    rest of the robot held fixed); the damping ratio is ``kv / (2 sqrt(kp I))``.
     """
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     m_full = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, data, m_full)
-    out: dict[str, float] = {}
+    out: dict[str, tuple[float, float]] = {}
     for i in range(model.nu):
         j = int(model.actuator_trnid[i, 0])
         dof = int(model.jnt_dofadr[j])
         kp = float(model.actuator_gainprm[i, 0])
-        out[model.actuator(i).name] = math.sqrt(kp / m_full[dof, dof]) / (2 * math.pi)
+        kv = -float(model.actuator_biasprm[i, 2])
+        inertia = float(m_full[dof, dof])
+        hz = math.sqrt(kp / inertia) / (2 * math.pi)
+        out[model.actuator(i).name] = (hz, kv / (2 * math.sqrt(kp * inertia)))
     return out
 
 
 def describe(model: mujoco.MjModel) -> dict[str, Any]:
-    """Summary of a compiled model (JSON-serialisable), for ``eventwalk model --out``."""
+    """Summary of a compiled model (JSON-serialisable), for ``eventwalk model --out``.
+
+    ``height_m`` is the robot's height standing straight (zero pose, soles to the top of the
+    head), ``pelvis_height_m`` the pelvis joint's height then; ``joints`` lists name, axis,
+    range (rad and deg), armature, servo gains and bandwidth per joint in JOINT_NAMES order.
+    """
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     zmin, zmax = geom_height_extent(model, data)
@@ -490,14 +701,15 @@ def describe(model: mujoco.MjModel) -> dict[str, Any]:
                 "kv": float(-act.biasprm[2]),
                 "torque_limit": float(act.forcerange[1]),
                 "time_constant": float(act.dynprm[0]),
-                "servo_hz": bw[name],
+                "servo_hz": bw[name][0],
+                "servo_damping_ratio": bw[name][1],
             }
         )
     bodies = {model.body(i).name: float(model.body_mass[i]) for i in range(1, model.nbody)}
     return {
-        "total_mass": float(mujoco.mj_getTotalmass(model)),
-        "height_standing_straight": float(zmax - zmin),
-        "pelvis_height_standing_straight": float(data.xpos[model.body("upper_body").id, 2] - zmin),
+        "total_mass_kg": float(mujoco.mj_getTotalmass(model)),
+        "height_m": float(zmax - zmin),
+        "pelvis_height_m": float(data.xpos[model.body("upper_body").id, 2] - zmin),
         "timestep": float(model.opt.timestep),
         "integrator": mujoco.mjtIntegrator(model.opt.integrator).name,
         "nq": int(model.nq),

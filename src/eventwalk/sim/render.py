@@ -93,6 +93,9 @@ class VideoRecorder:
         fps: frames per second of simulated time (and of the video).
         width, height: frame size in pixels (at most 1920 x 1080).
         camera: a :class:`mujoco.MjvCamera`; default :func:`tracking_camera`.
+        shadows: render shadows (slow in software GL: about 90 instead of 40 ms a frame
+            at 640 x 480 on a CPU).
+        skybox: render the sky gradient (off: black sky, about 25 ms a frame).
     """
 
     def __init__(
@@ -103,6 +106,8 @@ class VideoRecorder:
         width: int = 640,
         height: int = 480,
         camera: mujoco.MjvCamera | None = None,
+        shadows: bool = False,
+        skybox: bool = True,
     ) -> None:
         if fps <= 0 or width <= 0 or height <= 0:
             raise ValueError("VideoRecorder: fps, width and height must be positive")
@@ -113,12 +118,17 @@ class VideoRecorder:
         self._next_t = 0.0
         self._renderer = make_renderer(model, width, height)
         self.camera = camera if camera is not None else tracking_camera(model)
+        self._flags = {
+            mujoco.mjtRndFlag.mjRND_SHADOW: shadows,
+            mujoco.mjtRndFlag.mjRND_SKYBOX: skybox,
+            mujoco.mjtRndFlag.mjRND_REFLECTION: False,
+        }
         import imageio.v2 as imageio
 
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._writer: Any = imageio.get_writer(
             str(self.path),
-            format="FFMPEG",  # type: ignore[arg-type]
+            format="FFMPEG",
             fps=self.fps,
             codec="libx264",
             quality=7,
@@ -136,6 +146,9 @@ class VideoRecorder:
         if not force and t + 1e-9 < self._next_t:
             return False
         self._renderer.update_scene(data, camera=self.camera)
+        flags = self._renderer.scene.flags
+        for flag, on in self._flags.items():
+            flags[flag] = on
         frame = self._renderer.render()
         self._writer.append_data(frame)
         self.frames += 1

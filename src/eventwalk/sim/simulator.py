@@ -170,8 +170,8 @@ class Simulator:
         self._qadr = np.array([m.joint(n).qposadr[0] for n in JOINT_NAMES])
         self._actadr = np.array([m.actuator(n).actadr[0] for n in JOINT_NAMES])
         self._filtered = self._actadr >= 0
-        self._ctrl_lo = m.actuator_ctrlrange[:, 0].copy()
-        self._ctrl_hi = m.actuator_ctrlrange[:, 1].copy()
+        self._ctrl_lo = m.actuator_ctrlrange[:N_JOINTS, 0].copy()
+        self._ctrl_hi = m.actuator_ctrlrange[:N_JOINTS, 1].copy()
         self._ub = m.body("upper_body").id
         self._feet = (m.body("l_foot").id, m.body("r_foot").id)
 
@@ -239,7 +239,8 @@ class Simulator:
         d.qpos[self._qadr] = qj
         d.qvel[:] = 0.0
         ctrl = np.clip(qj, self._ctrl_lo, self._ctrl_hi)
-        d.ctrl[:] = ctrl
+        d.ctrl[:N_JOINTS] = ctrl
+        d.ctrl[N_JOINTS:] = 0.0
         d.act[self._actadr[self._filtered]] = ctrl[self._filtered]
         m.opt.disableflags = self._flags
         mujoco.mj_forward(m, d)
@@ -320,7 +321,15 @@ class Simulator:
             bad = [JOINT_NAMES[i] for i in np.flatnonzero(~np.isfinite(q))]
             self._bad_command = f"diverged: non-finite joint command for {', '.join(bad)}"
             return
-        self.data.ctrl[:] = q
+        ctrl = self.data.ctrl
+        ctrl[:N_JOINTS] = q
+        qd = cmd.qd_des
+        if qd is None:
+            ctrl[N_JOINTS:] = 0.0
+        elif qd.shape == (N_JOINTS,) and np.isfinite(qd).all():
+            ctrl[N_JOINTS:] = qd
+        else:
+            self._bad_command = "diverged: non-finite or misshaped joint velocity command"
 
     def step(self) -> None:
         """Advance one control cycle (``physics_substeps`` physics steps)."""
@@ -341,10 +350,11 @@ class Simulator:
         """A failure reason, or ``None`` while all is well. Call it every cycle.
 
         ``"diverged: ..."`` on a bad command, a MuJoCo warning (bad qacc/qpos/qvel/ctrl, full
-        constraint buffers; MuJoCo resets the state after a bad qacc), non-finite or runaway
-        state (norm of qvel above ``MAX_QVEL``, of qpos above ``MAX_QPOS``); ``"fell: ..."`` when a robot geom
-        other than the soles touches the ground or terrain, the upper body tilts more than
-        ``MAX_TILT_DEG``, or the upper_body origin sinks below half its start height.
+        constraint buffers; MuJoCo resets the state after those), non-finite or runaway state
+        (norm of qvel above ``MAX_QVEL``, of qpos above ``MAX_QPOS``). ``"fell: ..."`` when a
+        robot geom other than the soles touches the ground or terrain, the upper body tilts
+        more than ``MAX_TILT_DEG``, or the upper_body origin sinks below half its start
+        height.
         """
         if self._bad_command is not None:
             return self._bad_command
