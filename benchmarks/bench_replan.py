@@ -62,12 +62,19 @@ def main() -> None:
     )
 
     rep_med, rep_p95 = _time(lambda i: pg.replan(t_now, pos, vel, acc), args.n, 20)
+    # a replan at an arbitrary time (the glide phase replans every cycle): shifted knots
+    t_mid = t_now + 0.4567
+    sm = pg.sample(t_mid)
+    mp, mv, ma = sm.cog_pos[:2].copy(), sm.cog_vel[:2].copy(), sm.cog_acc[:2].copy()
+    mid_med, mid_p95 = _time(lambda i: pg.replan(t_mid, mp, mv, ma), args.n, 20)
+    pg.replan(t_now, pos, vel, acc)
     ts = np.linspace(t_now, t_now + 2 * gait.step_time, args.samples)
     smp_med, smp_p95 = _time(lambda i: pg.sample(float(ts[i])), args.samples, 1000)
 
     print(f"horizon {plan.t1 - plan.t0:.2f} s ({gait.horizon_steps} steps), {grid_info}")
     print(f"{'call':32s} {'median us':>10s} {'p95 us':>10s}")
     print(f"{'replan (x and y)':32s} {rep_med:10.1f} {rep_p95:10.1f}")
+    print(f"{'replan mid-SSP (shifted knots)':32s} {mid_med:10.1f} {mid_p95:10.1f}")
     print(f"{'sample':32s} {smp_med:10.1f} {smp_p95:10.1f}")
 
 

@@ -58,9 +58,9 @@ class GaitConfig:
     """Share of ``step_time`` spent in double support."""
     n_steps: int = 20
     """Number of walking steps (the start and the stop step come on top)."""
-    swing_height: float = 0.06
+    swing_height: float = 0.05
     """Clearance apex of the swing foot above the straight line between footholds [m]."""
-    cog_height: float = 1.00
+    cog_height: float = 1.04
     """Height of the three-mass model's upper-body mass above the ground [m]."""
     start_time: float = 1.0
     """Standing time before the first step [s]."""
@@ -137,18 +137,19 @@ class ControlConfig:
     """Inclination control, proportional gain [N m / rad]."""
     incl_kd: float = 60.0
     """Inclination control, derivative gain [N m s / rad]."""
-    torque_gain: float = 0.02
-    """Foot torque admittance ``K_T`` [rad / (N m s)]."""
+    torque_gain: float = 0.003
+    """Foot torque admittance ``K_T`` [rad / (N m s)] (the method's 0.02 is for Lola's softer
+    feet; with these contacts it oscillates)."""
     torque_tau: float = 0.2
     """Foot torque admittance return time constant ``tau`` [s]."""
-    force_gain: float = 1e-4
+    force_gain: float = 1e-3
     """Foot force-difference admittance ``K_F`` [m / (N s)]."""
     force_tau: float = 0.2
     """Foot force admittance return time constant [s]."""
     swing_force_gain: float = 3e-3
     """Admittance ``K_S`` lifting a swing foot that touches before the planned end of its
     swing [m / (N s)] (its planned load is zero)."""
-    swing_release: float = 0.03
+    swing_release: float = 0.01
     """Time constant with which that lift is released once the DSP begins [s]."""
     max_foot_rotation: float = 0.15
     """Clamp on the admittance foot rotation [rad]."""

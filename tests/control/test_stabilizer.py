@@ -44,7 +44,7 @@ def _step(st: Stabilizer, cop_x: float, fz: float = 600.0, n: int = 1, both: boo
     for _ in range(n):
         out = st.update(
             roll=0.0, pitch=0.0, roll_rate=0.0, pitch_rate=0.0,
-            zmp_ref=np.array([0.0, 0.1]), load_left=1.0,
+            cop_ref={"l": np.array([0.0, 0.1]), "r": np.array([0.0, -0.1])}, load_left=1.0,
             contact={"l": True, "r": both}, force_controlled={"l": True, "r": both},
             feet_xy=feet, meas=meas,
         )

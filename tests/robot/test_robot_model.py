@@ -90,7 +90,8 @@ def test_servo_parameters(model: mujoco.MjModel) -> None:
         damp = model.actuator(f"{name}_damp")  # kv (qd_cmd - qd)
         assert damp.gainprm[0] == pytest.approx(s.kv) and damp.biasprm[2] == pytest.approx(-s.kv)
         assert damp.biasprm[1] == pytest.approx(0.0)
-        np.testing.assert_allclose(model.jnt_actfrcrange[model.joint(name).id], [-s.torque_limit, s.torque_limit])
+        frc = model.jnt_actfrcrange[model.joint(name).id]
+        np.testing.assert_allclose(frc, [-s.torque_limit, s.torque_limit])
         np.testing.assert_allclose(a.forcerange, [-s.torque_limit, s.torque_limit])
         assert a.forcelimited[0] == 1
         assert a.dyntype[0] == mujoco.mjtDyn.mjDYN_FILTEREXACT

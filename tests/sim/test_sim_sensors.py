@@ -97,11 +97,13 @@ def test_sole_switches_on_contact_zero_in_air() -> None:
         assert s[0] > 50.0 and s[1] > 5.0
     total = r.sole_left.sum() + r.sole_right.sum()
     assert total == pytest.approx(P.total_mass * G, rel=0.01)  # all the weight, in newtons
-    # lean forward: the load moves to the toes
-    lean = _q(l_ankle_pitch=-0.07, r_ankle_pitch=-0.07)
+    toe_share = [s[1] / s.sum() for s in (r.sole_left, r.sole_right)]
+    # lean forward, the CoP past the toe joint: the load moves towards the toes
+    lean = _q(l_ankle_pitch=-0.12, r_ankle_pitch=-0.12)
     ramp(sim, _q(), lean, 1.0)
     r = hold(sim, lean, 1.0)
-    assert r.sole_left[1] > r.sole_left[0] and r.sole_right[1] > r.sole_right[0]
+    for before, s in zip(toe_share, (r.sole_left, r.sole_right), strict=True):
+        assert s[1] / s.sum() > before + 0.1
     # in the air
     pos, quat, q = standing_pose(P, knee=0.3)
     sim.reset(pos + [0, 0, 0.3], quat, q)

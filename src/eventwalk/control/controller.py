@@ -25,13 +25,13 @@ from eventwalk.control import ik
 from eventwalk.control.contact import ContactDetector
 from eventwalk.control.estimation import Estimate, StateEstimator
 from eventwalk.control.kinematics import rpy_to_matrix
+from eventwalk.control.lumping import lump_three_mass
 from eventwalk.control.stabilizer import FootMeasurement, FootOffsets, Stabilizer
 from eventwalk.phases.base import Command, StepEvent
 from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
 from eventwalk.planning.footsteps import plan_straight
 from eventwalk.planning.pattern import PatternGenerator
-from eventwalk.planning.three_mass import ThreeMassParams
 from eventwalk.records import CommandRecord, FloatArray, SensorRecord
 
 _EYE = np.eye(3)
@@ -62,22 +62,6 @@ class Telemetry:
     joint_limit: bool
 
 
-def upper_body_offset(estimator: StateEstimator, q: FloatArray, m_foot_bodies: list[int]) -> FloatArray:
-    """Vector from the ``upper_body`` origin to the three-mass model's upper-body mass.
-
-    The upper-body mass of eq. (1) is everything but the bodies lumped into the two foot
-    masses; its centre of mass is computed once, in the standing pose, with the controller's
-    own kinematic model.
-    """
-    com_all = estimator.com(q, np.zeros(3), np.array([1.0, 0.0, 0.0, 0.0]))
-    mass = estimator.model.body_mass
-    xipos = estimator.data.xipos
-    m_total = float(mass.sum())
-    m_feet = float(mass[m_foot_bodies].sum())
-    feet_moment = mass[m_foot_bodies] @ xipos[m_foot_bodies]
-    return np.asarray((com_all * m_total - feet_moment) / (m_total - m_feet))
-
-
 class WalkingController:
     """Lola's walking control for one walk (pattern, state machine, feedback, IK).
 
@@ -99,19 +83,18 @@ class WalkingController:
         right0 = np.array([0.0, -half, ground_z])
         self.estimator = StateEstimator(p)
         model = self.estimator.model
-        foot_bodies = [
-            model.body(f"{s}_{b}").id for s in "lr" for b in ("shank", "ankle_link", "foot", "toe")
-        ]
-        m_foot = float(model.body_mass[foot_bodies].sum()) / 2.0
-        self.masses = ThreeMassParams(m_body=float(model.body_mass.sum()) - 2 * m_foot, m_foot=m_foot)
+        # the three-mass model, lumped in the standing pose: ankles under the hips, the
+        # upper-body origin at about the planned height
+        body0 = np.array([0.0, 0.0, ground_z + gait.cog_height - 0.05])
+        q_stand = self._standing_q(body0, ground_z)
+        lumping = lump_three_mass(self.estimator, q_stand, body0, p.ankle_height)
+        self.masses = lumping.masses
+        self.body_offset = lumping.body_offset
+        self.foot_mass_offset = np.array([0.0, 0.0, self.masses.foot_height])
         self.footsteps = plan_straight(gait, left0, right0)
         self.pattern = PatternGenerator(
             gait, cfg.collocation, self.masses, self.footsteps, left0=left0, right0=right0
         )
-        # standing pose: ankles under the hips, the upper-body mass at the planned height
-        q_stand = self._standing_q(gait.cog_height)
-        self.body_offset = upper_body_offset(self.estimator, q_stand, foot_bodies)
-        self.foot_mass_offset = self._foot_mass_offset(foot_bodies)
         self.com_correction = np.zeros(3)
         self._q_prev: FloatArray | None = None
         self._qd = np.zeros(len(q_stand))
@@ -131,37 +114,23 @@ class WalkingController:
         self.estimate: Estimate | None = None
 
     # ------------------------------------------------------------------ setup
-    def _standing_q(self, cog_height: float) -> FloatArray:
+    def _standing_q(self, body: FloatArray, ground_z: float) -> FloatArray:
+        """Joint angles standing with the ankles under the hips, feet flat on ``ground_z``."""
         p = self.robot
         half = 0.5 * self.cfg.gait.step_width
-        body = np.array([0.0, 0.0, cog_height - 0.05])
+        z = ground_z + p.ankle_height
         res = ik.solve(
-            p, body, _EYE,
-            np.array([0.0, half, p.ankle_height]), _EYE,
-            np.array([0.0, -half, p.ankle_height]), _EYE,
+            p, body, _EYE, np.array([0.0, half, z]), _EYE, np.array([0.0, -half, z]), _EYE
         )
         return res.q
-
-    def _foot_mass_offset(self, foot_bodies: list[int]) -> dict[str, FloatArray]:
-        """Centre of the bodies lumped into each foot mass, from the ground point below the
-        ankle (standing pose of the last :meth:`StateEstimator.com` call)."""
-        model, data = self.estimator.model, self.estimator.data
-        out: dict[str, FloatArray] = {}
-        for side in ("l", "r"):
-            ids = [b for b in foot_bodies if model.body(b).name.startswith(side)]
-            m = model.body_mass[ids]
-            c = m @ data.xipos[ids] / m.sum()
-            ankle = data.xpos[model.body(f"{side}_foot").id]
-            out[side] = np.asarray(c - ankle + self.ankle)
-        return out
 
     def model_com(self, cmd: Command) -> FloatArray:
         """Whole-body centre of mass of the three-mass model for a command (eq. 1's masses)."""
         m = self.masses
         return (
             m.m_body * cmd.cog_pos
-            + m.m_foot * (cmd.foot_left + self.foot_mass_offset["l"])
-            + m.m_foot * (cmd.foot_right + self.foot_mass_offset["r"])
+            + m.m_foot * (cmd.foot_left + self.foot_mass_offset)
+            + m.m_foot * (cmd.foot_right + self.foot_mass_offset)
         ) / (m.m_body + 2.0 * m.m_foot)
 
     def initial_pose(self) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -242,7 +211,7 @@ class WalkingController:
             pitch=pitch,
             roll_rate=float(gyro[0]),
             pitch_rate=float(gyro[1]),
-            zmp_ref=cmd.zmp,
+            cop_ref=self._cop_refs(t, cmd),
             load_left=cmd.load_left,
             contact=contact,
             force_controlled={"l": cmd.force_left, "r": cmd.force_right},
@@ -279,6 +248,19 @@ class WalkingController:
             self._qd += VELOCITY_FILTER * ((q - self._q_prev) / self.dt - self._qd)
         self._q_prev = q
         return CommandRecord(q_des=q, qd_des=self._qd.copy())
+
+    def _cop_refs(self, t: float, cmd: Command) -> dict[str, FloatArray]:
+        """Each foot's reference CoP: the ZMP, or in double support its end of the ramp."""
+        if not (cmd.force_left and cmd.force_right) or cmd.phase != "DSP":
+            return {"l": cmd.zmp, "r": cmd.zmp}
+        seg = self.pattern.timeline.segment_at(t)
+        a, b = seg.zmp0, seg.zmp1
+        out: dict[str, FloatArray] = {}
+        for side, foot in (("l", cmd.foot_left), ("r", cmd.foot_right)):
+            da = (a[0] - foot[0]) ** 2 + (a[1] - foot[1]) ** 2
+            db = (b[0] - foot[0]) ** 2 + (b[1] - foot[1]) ** 2
+            out[side] = a if da <= db else b
+        return out
 
     def _estimate(self, s: SensorRecord, cmd: Command) -> Estimate:
         """State estimate anchored at the stance foot (or both in double support)."""

@@ -12,9 +12,12 @@ The ideal pattern is modified in three steps every control cycle:
 2. **Load split.** The desired total force ``F = (0, 0, m g)`` and moment act at the ZMP
    reference; foot ``i`` carries the share ``lambda_i`` of the load distribution::
 
-       F_i = lambda_i F,   T_i = lambda_i (dT + (p_zmp - p_i) x F)
+       F_i = lambda_i F,   T_i = lambda_i (dT + (c_i - p_i) x F)
 
-   with ``p_i`` the foot's ground point under the ankle.
+   with ``p_i`` the foot's ground point under the ankle and ``c_i`` its reference centre of
+   pressure: the ZMP reference in single support; in double support the foot's own end of
+   the ZMP ramp, so that ``sum_i lambda_i c_i`` is the ZMP reference (a CoP between the feet
+   cannot be asked of either foot).
 3. **Foot admittance** on the ideal foot poses (position-controlled robot, so force control
    means moving the foot targets). Per foot, for roll and pitch::
 
@@ -130,7 +133,7 @@ class Stabilizer:
         pitch: float,
         roll_rate: float,
         pitch_rate: float,
-        zmp_ref: FloatArray,
+        cop_ref: dict[str, FloatArray],
         load_left: float,
         contact: dict[str, bool],
         force_controlled: dict[str, bool],
@@ -142,7 +145,9 @@ class Stabilizer:
         Args:
             roll, pitch: upper-body inclination from the IMU [rad].
             roll_rate, pitch_rate: its rate [rad/s].
-            zmp_ref: reference ZMP (x, y).
+            cop_ref: each foot's reference centre of pressure (x, y): the ZMP reference
+                for a single stance foot; in double support each foot's own point of the
+                ZMP ramp (so that the load-weighted mean is the ZMP reference).
             load_left: the load distribution's share of the left foot (0..1).
             contact: whether each foot (``"l"``, ``"r"``) is sensed in contact.
             force_controlled: whether each foot is under force control this cycle
@@ -162,7 +167,7 @@ class Stabilizer:
             rot -= rot * (dt / cfg.torque_tau)
             if force_controlled[side] and contact[side]:
                 t_des = desired_foot_moment(
-                    shares[side], d_moment, zmp_ref, feet_xy[side], self.weight
+                    shares[side], d_moment, cop_ref[side], feet_xy[side], self.weight
                 )
                 t_meas = measured_foot_moment(meas[side], feet_xy[side])
                 err = t_meas - t_des

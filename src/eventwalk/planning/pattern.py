@@ -16,16 +16,21 @@ ZMP implied by the three masses as close to the reference as the boundary condit
 Boundary conditions: ``x_b(t_now)``, ``xd_b(t_now)`` hard (the running trajectory's), the
 acceleration soft (weight ``CollocationConfig.initial_acc_weight``, in ZMP-error units, 0
 disables it). Horizon end ``T``: the end of the ``horizon_steps``-th step counting the one
-running at ``t_now`` (Lola: three). In mid-walk the CoG cannot be at rest there; the soft
-terminal row is the capture (divergent component) condition
+running at ``t_now`` (Lola: three), moved later by less than one knot interval so that the
+reference's kinks fall on knots (:class:`~eventwalk.planning.collocation.CollocationGrid`,
+``free_end``). In mid-walk the CoG cannot be at rest there; the soft terminal row is the
+capture (divergent component) condition
 
-    x_b(T) + xd_b(T) / omega = r(T) / b(T),   omega = sqrt(b(T) / -a(T)),
+    x_b(T) + xd_b(T) / omega = xi_T,   omega = sqrt(b(T) / -a(T)),
 
-``r/b`` being the body's equilibrium point, the ZMP ``x_p(T)`` shifted by the feet's static
-moments (exactly ``x_p`` for massless feet). When the horizon reaches the end of the walk,
-``T`` is the walk's end and the rows are ``x_b(T) = r(T)/b(T)``, ``xd_b(T) = 0`` (at rest over
-the final ZMP). Lola replans once per step: the controller calls :meth:`replan` at the start
-of each step's DSP (and, later, every cycle in the glide phase).
+with ``xi_T`` the divergent component the walk ahead needs (:meth:`terminal_target`: the
+body's equilibrium point ``x_eq = r / b`` -- the ZMP shifted by the feet's static moments,
+exactly ``x_p`` for massless feet -- previewed over ``terminal_preview`` beyond ``T``;
+``terminal_preview = 0`` gives ``xi_T = x_eq(T)``, the divergent component on the ZMP). When
+the horizon reaches the end of the walk, ``T`` is the walk's end and the rows are
+``x_b(T) = r(T)/b(T)``, ``xd_b(T) = 0`` (at rest over the final ZMP). Lola replans once per
+step: the controller calls :meth:`replan` at the start of each step's DSP (and, later, every
+cycle in the glide phase). The walk's first plan is :meth:`start` (from rest).
 
 :meth:`PatternGenerator.sample` evaluates everything at one time, cheaply (1 kHz from Python).
 """
@@ -202,6 +207,7 @@ class PatternGenerator:
         """
         tl = self.timeline
         seg = tl.segments[0]
+        tl.override_zmp(seg.t0, None)
         tc = seg.t0 + self.gait.zmp_counter_fraction * (seg.t1 - seg.t0)
         hat = PiecewiseLinear([seg.t0, tc, seg.t1], [0.0, 1.0, 0.0])
         plan, offset = self._solve(

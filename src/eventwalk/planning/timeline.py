@@ -368,7 +368,8 @@ class Timeline:
         segs = self.segments
         idx = np.searchsorted(self._starts_arr, ts, side="right") - 1
         np.maximum(idx, 0, out=idx)
-        s = (ts - self._pk_t0[idx]) * self._pk_inv_d[idx]
+        with np.errstate(invalid="ignore"):
+            s = (ts - self._pk_t0[idx]) * self._pk_inv_d[idx]
         s = np.nan_to_num(s, nan=1.0)  # zero-length ramps: at their end
         np.clip(s, 0.0, 1.0, out=s)
         zmp = self._pk_zmp0[idx] + s[:, None] * self._pk_dzmp[idx]

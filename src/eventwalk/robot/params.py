@@ -163,25 +163,25 @@ class RobotParams:
 
     # --- contact ---
     friction: float = 1.0
-    contact_timeconst: float = 0.004
-    """MuJoCo ``solref`` time constant of the sole contacts [s] (compliant soles)."""
+    contact_timeconst: float = 0.02
+    """MuJoCo ``solref`` time constant of the sole contacts [s] (compliant rubber soles)."""
     contact_dampratio: float = 1.0
 
     # --- joint servos (leg, pelvis, arm, head classes) ---
     servo_hip: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=3.0e4, kv=300.0, armature=1.0, torque_limit=350.0)
+        default_factory=lambda: ServoParams(kp=9.0e4, kv=1500.0, armature=1.0, torque_limit=350.0)
     )
     servo_knee: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=3.0e4, kv=300.0, armature=1.0, torque_limit=400.0)
+        default_factory=lambda: ServoParams(kp=9.0e4, kv=1500.0, armature=1.0, torque_limit=400.0)
     )
     servo_ankle: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=2.0e4, kv=200.0, armature=0.5, torque_limit=250.0)
+        default_factory=lambda: ServoParams(kp=6.0e4, kv=1000.0, armature=0.5, torque_limit=250.0)
     )
     servo_toe: ServoParams = field(
         default_factory=lambda: ServoParams(kp=2.0e3, kv=20.0, armature=0.05, torque_limit=60.0)
     )
     servo_pelvis: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=2.0e4, kv=200.0, armature=0.5, torque_limit=250.0)
+        default_factory=lambda: ServoParams(kp=6.0e4, kv=1000.0, armature=0.5, torque_limit=250.0)
     )
     servo_arm: ServoParams = field(
         default_factory=lambda: ServoParams(kp=2.0e3, kv=40.0, armature=0.1, torque_limit=80.0)
