@@ -194,8 +194,14 @@ class EventConfig:
     """Minimum DSP duration ``t_min`` of eq. (3) [s] (one control cycle)."""
     glide_lower_speed: float = 0.25
     """Speed at which the force control lowers a gliding swing foot at most [m/s]."""
-    nominal_window: float = 0.02
+    glide_body_share: float = 0.5
+    """Share of a gliding swing foot's descent by which the upper body is lowered too (as
+    the DSP's force-difference law shares it between the legs)."""
+    nominal_window: float = 0.04
     """A touchdown this close to the planned end of the SSP is reported ``nominal`` [s]."""
+    stop_time: float = 0.05
+    """Duration of the impact phase's stop trajectory of the swing foot [s] (at most the
+    rest of the SSP)."""
 
     def validate(self) -> None:
         check_range("events.contact_force", self.contact_force, 1.0, 600.0)
@@ -208,6 +214,8 @@ class EventConfig:
         check_range("events.t_min", self.t_min, 0.001, 0.5)
         check_range("events.glide_lower_speed", self.glide_lower_speed, 0.0, 2.0)
         check_range("events.nominal_window", self.nominal_window, 0.0, 0.2)
+        check_range("events.glide_body_share", self.glide_body_share, 0.0, 1.0)
+        check_range("events.stop_time", self.stop_time, 0.001, 0.5)
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ kinematics library on its own copy of the robot model (inside the estimator).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -27,6 +27,7 @@ from eventwalk.control.estimation import Estimate, StateEstimator
 from eventwalk.control.kinematics import rpy_to_matrix
 from eventwalk.control.lumping import lump_three_mass
 from eventwalk.control.stabilizer import FootMeasurement, FootOffsets, Stabilizer
+from eventwalk.control.swing_descent import SwingDescent
 from eventwalk.phases.base import Command, StepEvent
 from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
@@ -99,13 +100,11 @@ class WalkingController:
         self._q_prev: FloatArray | None = None
         self._qd = np.zeros(len(q_stand))
         self.pattern.start()
-        self.machine = PhaseMachine(
-            cfg.events, cfg.impact_enabled, cfg.glide_enabled, window=self._segment_window
-        )
+        self.machine = PhaseMachine(cfg, self.pattern)
+        self.descent = SwingDescent(cfg.control, cfg.events, self.dt)
         self.contacts = ContactDetector(cfg.events)
         self.stabilizer = Stabilizer(cfg.control, float(model.body_mass.sum()), self.dt)
         self.anchor = {"l": left0 + self.ankle, "r": right0 + self.ankle}
-        self._replanned_step = -1
         self.joint_limit = False
         self.limited_joints: set[str] = set()
         self.q_min = np.full(len(q_stand), np.inf)
@@ -140,10 +139,6 @@ class WalkingController:
             res = self._ik(cmd, None)
         body = cmd.cog_pos - self.body_offset + self.com_correction
         return body, _QUAT_ID.copy(), res.q
-
-    def _segment_window(self, t: float) -> tuple[float, float]:
-        seg = self.pattern.timeline.segment_at(t)
-        return (seg.t0, seg.t1)
 
     @property
     def events(self) -> list[StepEvent]:
@@ -191,33 +186,52 @@ class WalkingController:
         """One control cycle."""
         t = s.t
         contact = self.contacts.update(s)
-        sample = self.pattern.sample(t)
-        if sample.phase == "DSP" and sample.step != self._replanned_step and t > 0.0:
-            # Lola replans the CoG once per step, from the running reference's state.
-            self._replanned_step = sample.step
-            self.pattern.replan(t, sample.cog_pos[:2], sample.cog_vel[:2], sample.cog_acc[:2])
-            sample = self.pattern.sample(t)
-        cmd = self.machine.update(t, contact, sample)
-        est = self._estimate(s, cmd)
+        ctx = self.machine.ctx
+        cmd = self.machine.update(t, contact)
+        for side in ctx.reset_offset:  # a phase folded the foot's offset into the plan
+            self.descent.touchdown(side, float(cmd.cog_pos[2]))
+        ctx.reset_offset.clear()
+        est = self._estimate(s, cmd, contact)
         meas = {
             "l": FootMeasurement(est.fz_left, est.cop_left),
             "r": FootMeasurement(est.fz_right, est.cop_right),
         }
-        roll = math.radians(est.roll_deg)
-        pitch = math.radians(est.pitch_deg)
+        force = {"l": cmd.force_left, "r": cmd.force_right}
+        load_left = cmd.load_left
+        if cmd.lower_swing and cmd.swing is not None:
+            # glide: the swing foot is lowered by the force control (SwingDescent); the
+            # stabilizer treats the stance foot as the only support
+            sw = cmd.swing
+            share = load_left if sw == "l" else 1.0 - load_left
+            ctx.swing_offset[sw] = self.descent.lower(
+                sw, share * self.stabilizer.weight, meas[sw].fz
+            )
+            force[sw] = False
+            load_left = 0.0 if sw == "l" else 1.0
         gyro = s.imu_gyro
         offsets = self.stabilizer.update(
-            roll=roll,
-            pitch=pitch,
+            roll=math.radians(est.roll_deg),
+            pitch=math.radians(est.pitch_deg),
             roll_rate=float(gyro[0]),
             pitch_rate=float(gyro[1]),
             cop_ref=self._cop_refs(t, cmd),
-            load_left=cmd.load_left,
+            load_left=load_left,
             contact=contact,
-            force_controlled={"l": cmd.force_left, "r": cmd.force_right},
+            force_controlled=force,
             feet_xy={"l": cmd.foot_left[:2], "r": cmd.foot_right[:2]},
             meas=meas,
         )
+        if cmd.lower_swing and cmd.swing is not None:
+            lowered = self.descent.foot_offset(cmd.swing)
+            if cmd.swing == "l":
+                offsets = replace(offsets, dz_left=offsets.dz_left + lowered)
+            else:
+                offsets = replace(offsets, dz_right=offsets.dz_right + lowered)
+        body_dz = self.descent.body_offset(float(cmd.cog_pos[2]))
+        if body_dz != 0.0:
+            cog = cmd.cog_pos.copy()
+            cog[2] += body_dz
+            cmd = replace(cmd, cog_pos=cog)
         res = self._ik(cmd, offsets)
         if res.limited:
             self.joint_limit = True
@@ -262,14 +276,22 @@ class WalkingController:
             out[side] = a if da <= db else b
         return out
 
-    def _estimate(self, s: SensorRecord, cmd: Command) -> Estimate:
-        """State estimate anchored at the stance foot (or both in double support)."""
-        if cmd.force_left and cmd.force_right:
+    def _estimate(self, s: SensorRecord, cmd: Command, contact: dict[str, bool]) -> Estimate:
+        """State estimate anchored at the supporting feet.
+
+        The feet under force control that are sensed on the ground anchor the base (a
+        gliding swing foot in the air does not); if none is, the planned support does.
+        """
+        left = cmd.force_left and (contact["l"] or cmd.swing != "l")
+        right = cmd.force_right and (contact["r"] or cmd.swing != "r")
+        if left and right:
             stance = "both"
-        elif cmd.force_left:
+        elif left:
             stance = "l"
-        else:
+        elif right:
             stance = "r"
+        else:
+            stance = "r" if cmd.swing == "l" else "l" if cmd.swing == "r" else "both"
         self.anchor["l"] = cmd.foot_left + self.ankle
         self.anchor["r"] = cmd.foot_right + self.ankle
         ground = float(cmd.foot_left[2] if stance == "l" else cmd.foot_right[2])

@@ -12,6 +12,8 @@ when the walk moves on to the next phase. The four phases of the paper are
 Phases are pluggable: a late-contact strategy other than the glide phase (a soft-touchdown
 descent, capture-point step adjustment) is another :class:`Phase` registered in the
 machine's table.
+
+Planning math lives in :mod:`eventwalk.planning`; a phase only decides what to plan when.
 """
 
 from __future__ import annotations
@@ -20,6 +22,8 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import Any, ClassVar
 
+from eventwalk.config import RunConfig
+from eventwalk.planning.pattern import PatternGenerator, PatternSample
 from eventwalk.records import FloatArray
 
 
@@ -62,22 +66,70 @@ class StepEvent:
 
 
 @dataclass(slots=True)
+class StepInfo:
+    """The step whose SSP runs (or ran last).
+
+    Attributes:
+        step: its index.
+        swing, stance: the swinging and the standing foot (``"l"``/``"r"``).
+        t0, t1: the SSP's planned window (``t1`` the planned touchdown).
+        touched: its touchdown has been recorded.
+    """
+
+    step: int
+    swing: str
+    stance: str
+    t0: float
+    t1: float
+    touched: bool = False
+
+
+@dataclass(slots=True)
 class PhaseContext:
     """The machine's state shared by the phases (mutable bookkeeping).
 
     Attributes:
+        cfg: the run configuration.
+        pattern: the pattern generator the phases read and edit (timeline, replanning).
         t: time of this cycle [s].
         contact: debounced contact of each foot (``"l"``, ``"r"``).
         events: the touchdown record, one entry per step.
-        touchdown: the world ground point where each foot last touched down.
-        extra: phase-private scratch values keyed by phase name.
+        current: the step whose SSP runs or ran last (``None`` before the first SSP).
+        last: the command of the previous cycle (continuity of the commanded trajectories).
+        swing_offset: the stabilizer's vertical offset of each foot in the previous cycle
+            (the force control's lowering of a gliding foot), from the controller.
+        reset_offset: feet whose stabilizer offset the controller is to fold into the plan
+            (reset to zero) this cycle, because a phase moved the plan to where the foot is.
+        replanned_step: the step the CoG was last replanned for.
+        glide_s: the running glide's duration (0 outside the glide phase).
     """
 
+    cfg: RunConfig
+    pattern: PatternGenerator
     t: float = 0.0
     contact: dict[str, bool] = field(default_factory=lambda: {"l": True, "r": True})
     events: list[StepEvent] = field(default_factory=list)
-    touchdown: dict[str, FloatArray] = field(default_factory=dict)
-    extra: dict[str, Any] = field(default_factory=dict)
+    current: StepInfo | None = None
+    last: Command | None = None
+    swing_offset: dict[str, float] = field(default_factory=lambda: {"l": 0.0, "r": 0.0})
+    reset_offset: set[str] = field(default_factory=set)
+    replanned_step: int = 0
+    glide_s: float = 0.0
+
+    def swing_touching(self) -> bool:
+        """The swing foot of the running step is in contact past the lift-off share."""
+        cur = self.current
+        if cur is None or not self.contact[cur.swing]:
+            return False
+        share = self.cfg.events.liftoff_ignore
+        return self.t >= cur.t0 + share * (cur.t1 - cur.t0)
+
+    def replan_from_last(self) -> None:
+        """Replan the CoG from the state commanded in the previous cycle (continuity)."""
+        last = self.last
+        if last is None:
+            return
+        self.pattern.replan(self.t, last.cog_pos[:2], last.cog_vel[:2], last.cog_acc[:2])
 
 
 class Phase(ABC):
@@ -85,13 +137,13 @@ class Phase(ABC):
 
     name: ClassVar[str]
 
-    def enter(self, ctx: PhaseContext, sample: Any) -> None:  # noqa: B027 - optional hook
-        """Called once on entering the phase."""
+    def enter(self, ctx: PhaseContext, sample: PatternSample) -> None:  # noqa: B027
+        """Called once on entering the phase (may edit the pattern)."""
 
     @abstractmethod
-    def command(self, ctx: PhaseContext, sample: Any) -> Command:
+    def command(self, ctx: PhaseContext, sample: PatternSample) -> Command:
         """The trajectories commanded this cycle, from the ideal pattern ``sample``."""
 
     @abstractmethod
-    def next_phase(self, ctx: PhaseContext, sample: Any) -> str | None:
-        """The phase to switch to after this cycle, or ``None`` to stay."""
+    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> str | None:
+        """The phase to switch to in this cycle, or ``None`` to stay."""

@@ -1,13 +1,12 @@
-"""Helpers the phases share: the pattern-to-command mapping and the swing contact test."""
+"""Helpers the phases share: the pattern-to-command mapping."""
 
 from __future__ import annotations
 
-from typing import Any
+from eventwalk.phases.base import Command
+from eventwalk.planning.pattern import PatternSample
 
-from eventwalk.phases.base import Command, PhaseContext
 
-
-def command_from_sample(sample: Any, phase: str) -> Command:
+def command_from_sample(sample: PatternSample, phase: str) -> Command:
     """Command the ideal pattern as it is (the clock-timed DSP and SSP)."""
     support = sample.support
     return Command(
@@ -24,12 +23,3 @@ def command_from_sample(sample: Any, phase: str) -> Command:
         force_right=support in ("both", "r"),
         swing=None if support == "both" else ("r" if support == "l" else "l"),
     )
-
-
-def swing_contact_after_liftoff(ctx: PhaseContext, sample: Any, liftoff_ignore: float) -> bool:
-    """Whether the swing foot is in contact past the lift-off share of the planned SSP."""
-    swing = ctx.extra.get("swing")
-    if swing is None or not ctx.contact[swing]:
-        return False
-    t0, t1 = ctx.extra["ssp_window"]
-    return bool(ctx.t >= t0 + liftoff_ignore * (t1 - t0))

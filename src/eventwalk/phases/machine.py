@@ -1,17 +1,17 @@
 """The walking state machine: which phase runs, switched by the clock and by contact events.
 
-Every control cycle :meth:`PhaseMachine.update` takes the debounced contact state and the
-ideal pattern at ``t``, lets the active phase decide whether to switch, and returns the
-commanded trajectories. The three control modes of the paper (Table 1) differ only in
-which transitions exist:
+Every control cycle :meth:`PhaseMachine.update` takes the debounced contact state, lets the
+active phase decide whether to switch (a phase may edit the pattern on entry or on contact),
+and returns the trajectories commanded this cycle. The three control modes of the paper
+(Table 1) differ only in which transitions exist:
 
-========== ======================== ===========================
-mode       early contact in the SSP no contact at the SSP's end
-========== ======================== ===========================
-normal     ignored (clock)          ignored (clock)
-impact     -> impact phase (eq. 2)  ignored (clock)
-impact+g.  -> impact phase (eq. 2)  -> glide phase (eqs. 3-10)
-========== ======================== ===========================
+============== ============================ ==============================
+mode           contact during the SSP       no contact at the SSP's end
+============== ============================ ==============================
+normal         ignored (clock)              ignored (clock)
+impact         -> impact phase (eq. 2)      ignored (clock)
+impact+glide   -> impact phase (eq. 2)      -> glide phase (eqs. 3-10)
+============== ============================ ==============================
 
 The machine also keeps each step's touchdown record (``nominal``/``early``/``late``, the
 contact time and the glide duration).
@@ -19,94 +19,96 @@ contact time and the glide duration).
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from typing import Any
-
-from eventwalk.config import EventConfig
-from eventwalk.phases.base import Command, Phase, PhaseContext, StepEvent
+from eventwalk.config import RunConfig
+from eventwalk.phases.base import Command, Phase, PhaseContext, StepEvent, StepInfo
 from eventwalk.phases.dsp import DSP
+from eventwalk.phases.glide import Glide
+from eventwalk.phases.impact import Impact
 from eventwalk.phases.ssp import SSP
+from eventwalk.planning.pattern import PatternGenerator, PatternSample
+
+MAX_SWITCHES = 4
+"""Phase switches allowed within one cycle (guards against a transition loop)."""
 
 
 class PhaseMachine:
     """Runs the phases of one walk.
 
     Args:
-        events: contact and event-phase parameters.
-        impact: enable the impact phase (early contact).
-        glide: enable the glide phase (late contact).
-        extra_phases: further phases by name (``impact``, ``glide`` or other strategies).
-        window: ``t -> (t0, t1)`` of the pattern's segment running at ``t`` (the planned
-            SSP window of a step); default the sample's own ``ssp_t0``/``ssp_t1``.
+        cfg: the run configuration; ``cfg.mode`` selects the transitions.
+        pattern: the pattern generator the phases read and edit.
+        extra_phases: further phases by name, replacing or adding to the defaults (e.g.
+            another late-contact strategy registered as ``"glide"``).
     """
 
     def __init__(
         self,
-        events: EventConfig,
-        impact: bool,
-        glide: bool,
+        cfg: RunConfig,
+        pattern: PatternGenerator,
         extra_phases: dict[str, Phase] | None = None,
-        window: Callable[[float], tuple[float, float]] | None = None,
     ) -> None:
-        self.cfg = events
+        self.cfg = cfg
+        self.pattern = pattern
         self.phases: dict[str, Phase] = {
             "DSP": DSP(),
-            "SSP": SSP(impact, glide, events.liftoff_ignore),
+            "SSP": SSP(cfg.impact_enabled, cfg.glide_enabled),
+            "impact": Impact(),
+            "glide": Glide(),
         }
         self.phases.update(extra_phases or {})
-        self.window = window
-        self.ctx = PhaseContext()
+        self.ctx = PhaseContext(cfg=cfg, pattern=pattern)
         self.current: Phase = self.phases["DSP"]
-        self._last_step = -10**9
-        self._touched = True
 
     @property
     def name(self) -> str:
         return self.current.name
 
-    def update(self, t: float, contact: dict[str, bool], sample: Any) -> Command:
-        """One cycle: contact bookkeeping, transition, command."""
+    def update(self, t: float, contact: dict[str, bool]) -> Command:
+        """One cycle: contact bookkeeping, transitions, the command."""
         ctx = self.ctx
         ctx.t = t
         ctx.contact = contact
-        if sample.phase == "SSP" and sample.step != self._last_step:
+        sample = self.pattern.sample(t)
+        if sample.phase == "SSP" and (ctx.current is None or ctx.current.step != sample.step):
             self._begin_step(sample)
-        self._record_touchdown(sample)
-        nxt = self.current.next_phase(ctx, sample)
-        while nxt is not None and nxt != self.current.name:
+        self._record_touchdown()
+        for _ in range(MAX_SWITCHES):
+            nxt = self.current.next_phase(ctx, sample)
+            if nxt is None or nxt == self.current.name:
+                break
             self.current = self.phases[nxt]
             self.current.enter(ctx, sample)
-            nxt = self.current.next_phase(ctx, sample)
-        return self.current.command(ctx, sample)
+            sample = self.pattern.sample(t)
+        cmd = self.current.command(ctx, sample)
+        if cmd.phase != "glide":
+            ctx.glide_s = 0.0
+        ctx.last = cmd
+        return cmd
 
-    def _begin_step(self, sample: Any) -> None:
-        """A new SSP begins: remember its swing foot and planned window."""
-        self._last_step = sample.step
-        support = sample.support
-        ctx = self.ctx
-        ctx.extra["swing"] = "r" if support == "l" else "l"
-        if self.window is not None:
-            ctx.extra["ssp_window"] = self.window(sample.t)
-        else:
-            ctx.extra["ssp_window"] = (sample.ssp_t0, sample.ssp_t1)
-        ctx.extra["step"] = sample.step
-        self._touched = False
+    def _begin_step(self, sample: PatternSample) -> None:
+        """A new SSP begins: remember its feet and planned window."""
+        stance = sample.support
+        self.ctx.current = StepInfo(
+            step=sample.step,
+            swing="r" if stance == "l" else "l",
+            stance=stance,
+            t0=sample.segment_t0,
+            t1=sample.segment_t1,
+        )
 
-    def _record_touchdown(self, sample: Any) -> None:
+    def _record_touchdown(self) -> None:
         """Record the swing foot's touchdown once per step, and classify it."""
         ctx = self.ctx
-        swing = ctx.extra.get("swing")
-        if self._touched or swing is None:
+        cur = ctx.current
+        if cur is None or cur.touched or not ctx.swing_touching():
             return
-        t0, t1 = ctx.extra["ssp_window"]
-        if ctx.t < t0 + self.cfg.liftoff_ignore * (t1 - t0) or not ctx.contact[swing]:
-            return
-        self._touched = True
-        glide_s = float(ctx.extra.pop("glide_s", 0.0))
-        if ctx.t < t1 - self.cfg.nominal_window:
+        cur.touched = True
+        window = self.cfg.events.nominal_window
+        if ctx.t < cur.t1 - window:
             kind = "early"
-        elif ctx.t > t1 + self.cfg.nominal_window:
+        elif ctx.t > cur.t1 + window:
             kind = "late"
         else:
             kind = "nominal"
-        ctx.events.append(StepEvent(step=ctx.extra["step"], kind=kind, t_s=ctx.t, glide_s=glide_s))
+        glide_s = max(ctx.t - cur.t1, 0.0) if self.current.name == "glide" else 0.0
+        ctx.events.append(StepEvent(step=cur.step, kind=kind, t_s=ctx.t, glide_s=glide_s))

@@ -468,6 +468,17 @@ class Timeline:
             seg.t0, seg.t1 = t0, t1
         self._reindex()
 
+    def end_ramps_with_segment(self, t: float) -> Segment:
+        """Let the nominal ZMP and load ramps of the segment running at ``t`` end with it.
+
+        For a segment shortened by :meth:`shift_after` (the DSP after a glide phase, eq. 3):
+        the load then shifts over the shortened duration instead of being cut short.
+        """
+        seg = self.segment_at(t)
+        seg.ramp_t1 = seg.t1
+        self._reindex()
+        return seg
+
     def override_zmp(self, t: float, zmp: PiecewiseLinear | None) -> Segment:
         """Let the segment running at ``t`` follow ``zmp`` (absolute time; ``None``: nominal).
 
