@@ -66,9 +66,9 @@ class GaitConfig:
     """Standing time before the first step [s]."""
     stand_time: float = 2.0
     """Standing time after the last step [s]."""
-    zmp_heel_offset: float = -0.02
+    zmp_heel_offset: float = -0.03
     """ZMP at the start of an SSP, along the stance foot, from the ankle [m]."""
-    zmp_toe_offset: float = 0.03
+    zmp_toe_offset: float = 0.07
     """ZMP at the end of an SSP, along the stance foot, from the ankle [m]."""
     zmp_inward_offset: float = 0.02
     """Lateral ZMP offset from the ankle towards the body centre during an SSP [m]."""
@@ -138,8 +138,10 @@ class ControlConfig:
     incl_kd: float = 60.0
     """Inclination control, derivative gain [N m s / rad]."""
     torque_gain: float = 0.003
-    """Foot torque admittance ``K_T`` [rad / (N m s)] (the method's 0.02 is for Lola's softer
-    feet; with these contacts it oscillates)."""
+    """Foot torque admittance ``K_T`` about y (pitch: the CoP along the foot) [rad / (N m s)]
+    (the method's 0.02 is for Lola's softer feet; with these contacts it oscillates)."""
+    torque_gain_roll: float = 0.003
+    """Foot torque admittance ``K_T`` about x (roll: the CoP across the foot) [rad / (N m s)]."""
     torque_tau: float = 0.2
     """Foot torque admittance return time constant ``tau`` [s]."""
     force_gain: float = 1e-3
@@ -153,15 +155,26 @@ class ControlConfig:
     """Time constant with which that lift is released once the DSP begins [s]."""
     max_foot_rotation: float = 0.15
     """Clamp on the admittance foot rotation [rad]."""
+    max_foot_dz_rate: float = 0.06
+    """Speed limit of the force-difference admittance [m/s] (``K_F m g`` with Lola's
+    ``K_F ~ 1e-4``): a foot that finds no ground in the DSP is lowered this fast."""
     max_foot_dz: float = 0.05
     """Clamp on the admittance foot height change in double support [m]."""
     max_glide_dz: float = 0.12
     """Clamp on how far the force control may lower a gliding swing foot [m]."""
+    cop_back: float = 0.05
+    """A foot's desired centre of pressure is kept at most this far behind its ankle [m]
+    (the sole reaches 0.07 m back; a reference outside it winds the admittance up)."""
+    cop_front: float = 0.08
+    """... at most this far ahead of its ankle [m] (the heel segment ends 0.09 m ahead)."""
+    cop_side: float = 0.055
+    """... and at most this far to either side of its ankle [m] (half sole width 0.075)."""
 
     def validate(self) -> None:
         check_range("control.incl_kp", self.incl_kp, 0.0, 1e5)
         check_range("control.incl_kd", self.incl_kd, 0.0, 1e4)
         check_range("control.torque_gain", self.torque_gain, 0.0, 1.0)
+        check_range("control.torque_gain_roll", self.torque_gain_roll, 0.0, 1.0)
         check_range("control.torque_tau", self.torque_tau, 0.005, 10.0)
         check_range("control.force_gain", self.force_gain, 0.0, 0.01)
         check_range("control.force_tau", self.force_tau, 0.005, 10.0)
@@ -169,7 +182,11 @@ class ControlConfig:
         check_range("control.swing_release", self.swing_release, 0.002, 1.0)
         check_range("control.max_foot_rotation", self.max_foot_rotation, 0.0, 0.5)
         check_range("control.max_foot_dz", self.max_foot_dz, 0.0, 0.2)
+        check_range("control.max_foot_dz_rate", self.max_foot_dz_rate, 0.001, 10.0)
         check_range("control.max_glide_dz", self.max_glide_dz, 0.0, 0.3)
+        check_range("control.cop_back", self.cop_back, 0.0, 0.3)
+        check_range("control.cop_front", self.cop_front, 0.0, 0.3)
+        check_range("control.cop_side", self.cop_side, 0.0, 0.2)
 
 
 @dataclass(frozen=True)
@@ -192,7 +209,7 @@ class EventConfig:
     """Glide duration above which footstep ``n+1`` is replanned, eq. (10) [s]."""
     t_min: float = 0.001
     """Minimum DSP duration ``t_min`` of eq. (3) [s] (one control cycle)."""
-    glide_lower_speed: float = 0.25
+    glide_lower_speed: float = 0.5
     """Speed at which the force control lowers a gliding swing foot at most [m/s]."""
     glide_body_share: float = 0.5
     """Share of a gliding swing foot's descent by which the upper body is lowered too (as

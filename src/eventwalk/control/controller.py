@@ -34,11 +34,18 @@ from eventwalk.phases.machine import PhaseMachine
 from eventwalk.planning.footsteps import plan_straight
 from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.records import CommandRecord, FloatArray, SensorRecord
+from eventwalk.robot.params import JOINT_NAMES
 
 _EYE = np.eye(3)
 _QUAT_ID = np.array([1.0, 0.0, 0.0, 0.0])
 VELOCITY_FILTER = 0.05
 """Per-cycle gain of the first-order filter on the velocity feedforward (20 ms at 1 kHz)."""
+TOE_OFF_MARGIN = math.radians(3.0)
+"""Toe-off keeps a trailing swing foot's ankle pitch this far inside its software range."""
+TOE_OFF_MAX = math.radians(40.0)
+"""Largest toe-off pitch (inside the toe joint's software range)."""
+TOE_OFF_ITERATIONS = 4
+_ANKLE_PITCH = {s: JOINT_NAMES.index(f"{s}_ankle_pitch") for s in ("l", "r")}
 COM_CORRECTION_GAIN = 0.5
 """Share of the whole-body CoM error corrected per cycle by the IK's body position."""
 
@@ -97,6 +104,7 @@ class WalkingController:
             gait, cfg.collocation, self.masses, self.footsteps, left0=left0, right0=right0
         )
         self.com_correction = np.zeros(3)
+        self._ankle_lo = p.software_range("r_ankle_pitch")[0]
         self._q_prev: FloatArray | None = None
         self._qd = np.zeros(len(q_stand))
         self.pattern.start()
@@ -178,8 +186,51 @@ class WalkingController:
             rl = rpy_to_matrix(float(offsets.rot_left[0]), float(offsets.rot_left[1]), 0.0)
             rr = rpy_to_matrix(float(offsets.rot_right[0]), float(offsets.rot_right[1]), 0.0)
         res = ik.solve(p, body, _EYE, al, rl, ar, rr)
+        if cmd.swing is not None and cmd.phase == "SSP":
+            res = self._toe_off(res, cmd.swing, body, al, rl, ar, rr)
         com = self.estimator.com(res.q, body, _QUAT_ID)
         self.com_correction += COM_CORRECTION_GAIN * (self.model_com(cmd) - com)
+        return res
+
+    def _toe_off(
+        self,
+        res: ik.IKResult,
+        swing: str,
+        body: FloatArray,
+        al: FloatArray,
+        rl: FloatArray,
+        ar: FloatArray,
+        rr: FloatArray,
+    ) -> ik.IKResult:
+        """Lift the heel of a trailing swing foot about its toe joint (toe-off).
+
+        A foot lifted far behind the body would need more ankle dorsiflexion than the joint
+        has. Before that, the foot pitches toes-down by ``theta`` about the toe joint's axis
+        on the sole, the toe segment staying level where the plan has it (toe joint
+        ``-theta``), so the ankle's angle stays ``TOE_OFF_MARGIN`` inside its range; as the
+        foot swings forward ``theta`` returns to zero. Continuous in ``theta``.
+        """
+        p = self.robot
+        i = _ANKLE_PITCH[swing]
+        lo = self._ankle_lo + TOE_OFF_MARGIN
+        if float(res.q[i]) >= lo:
+            return res
+        toe_x = p.sole_length - p.heel_back - p.toe_length
+        h = p.ankle_height
+        theta = 0.0
+        for _ in range(TOE_OFF_ITERATIONS):
+            # the ankle's deficit adds to the pitch (the leg changes little between solves)
+            theta = min(theta + lo - float(res.q[i]), TOE_OFF_MAX)
+            # rotate the foot about the toe joint's axis point (toe_x, 0, -h)
+            c, s_ = math.cos(theta), math.sin(theta)
+            shift = np.array([toe_x * (1.0 - c) + h * s_, 0.0, toe_x * s_ + h * (c - 1.0)])
+            pitch = rpy_to_matrix(0.0, theta, 0.0)
+            if swing == "l":
+                res = ik.solve(p, body, _EYE, al + shift, rl @ pitch, ar, rr, toe_left=-theta)
+            else:
+                res = ik.solve(p, body, _EYE, al, rl, ar + shift, rr @ pitch, toe_right=-theta)
+            if float(res.q[i]) >= lo - 1e-9 or theta >= TOE_OFF_MAX:
+                break
         return res
 
     def step(self, s: SensorRecord) -> CommandRecord:

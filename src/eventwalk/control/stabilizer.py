@@ -101,6 +101,18 @@ def desired_foot_moment(
     return share * np.array([d_moment[0] + dy * fz, d_moment[1] - dx * fz])
 
 
+def clip_cop(cop: FloatArray, foot_xy: FloatArray, cfg: ControlConfig) -> FloatArray:
+    """A foot's reference CoP kept inside its sole (less a margin, ``cfg.cop_*``).
+
+    In the first and the last double support the ZMP ramp starts (ends) between the feet,
+    so one foot's end of the ramp is outside it: the admittance would wind up against the
+    sole's edge and tilt the robot.
+    """
+    dx = min(max(float(cop[0] - foot_xy[0]), -cfg.cop_back), cfg.cop_front)
+    dy = min(max(float(cop[1] - foot_xy[1]), -cfg.cop_side), cfg.cop_side)
+    return np.array([foot_xy[0] + dx, foot_xy[1] + dy])
+
+
 def measured_foot_moment(meas: FootMeasurement, foot_xy: FloatArray) -> FloatArray:
     """Measured ground moment ``(T_x, T_y)`` on a foot about its ground point, from its CoP."""
     if meas.fz <= 0.0 or not np.all(np.isfinite(meas.cop)):
@@ -162,17 +174,17 @@ class Stabilizer:
         self.last_d_moment = d_moment
         shares = {"l": load_left, "r": 1.0 - load_left}
         lim = cfg.max_foot_rotation
+        gains = np.array([cfg.torque_gain_roll, cfg.torque_gain])
         for side in ("l", "r"):
             rot = self.rot[side]
             rot -= rot * (dt / cfg.torque_tau)
             if force_controlled[side] and contact[side]:
-                t_des = desired_foot_moment(
-                    shares[side], d_moment, cop_ref[side], feet_xy[side], self.weight
-                )
+                ref = clip_cop(cop_ref[side], feet_xy[side], cfg)
+                t_des = desired_foot_moment(shares[side], d_moment, ref, feet_xy[side], self.weight)
                 t_meas = measured_foot_moment(meas[side], feet_xy[side])
                 err = t_meas - t_des
                 # roll about x: a moment +x on the foot yields +x rotation, likewise y.
-                rot += cfg.torque_gain * err * dt
+                rot += gains * err * dt
             np.clip(rot, -lim, lim, out=rot)
         # in double support the normal-force difference is controlled whether or not a foot
         # is sensed on the ground yet: an unloaded foot that should carry load is lowered
@@ -181,7 +193,11 @@ class Stabilizer:
         if both:
             df_des = (shares["l"] - shares["r"]) * self.weight
             df_meas = meas["l"].fz - meas["r"].fz
-            self.dz += cfg.force_gain * (df_des - df_meas) * dt
+            # the admittance's speed is bounded (Lola's K_F ~ 1e-4 m/(N s) times its weight):
+            # small corrections are fast, large height differences are found slowly
+            rate = cfg.force_gain * (df_des - df_meas)
+            lim = cfg.max_foot_dz_rate
+            self.dz += (lim if rate > lim else -lim if rate < -lim else rate) * dt
         self.dz = float(np.clip(self.dz, -cfg.max_foot_dz, cfg.max_foot_dz))
         # a position-controlled swing foot that touches the ground early carries no load in
         # the plan (share 0): its height yields to the sensed force until the DSP begins

@@ -55,6 +55,10 @@ class GlideState:
     zmp: FloatArray
 
 
+LEAD = 2
+"""The extended SSP is kept this many control cycles ahead of the clock."""
+
+
 class Glide(Phase):
     name = "glide"
 
@@ -71,8 +75,8 @@ class Glide(Phase):
         tl = pattern.timeline
         dt = cfg.sim.control_dt
         t_end = cur.t1
-        # extend the SSP (the later segments move with it) so it runs at t
-        pattern.shift_after(t_end, max(ctx.t - t_end, 0.0) + dt)
+        # extend the SSP (the later segments move with it) so it runs at t and beyond
+        pattern.shift_after(t_end, max(ctx.t - t_end, 0.0) + LEAD * dt)
         seg = tl.segment_at(ctx.t)
         # eq. (4): the ZMP keeps the SSP's velocity until the stance foot's front edge
         t_ssp = max(seg.ramp_t1 - seg.t0, dt)
@@ -114,10 +118,10 @@ class Glide(Phase):
         dt = cfg.sim.control_dt
         pattern = ctx.pattern
         t = ctx.t
-        # keep the SSP running one more cycle (the step is extended until contact)
+        # keep the SSP running ahead of the clock (the step is extended until contact)
         seg = pattern.timeline.segment_at(t)
-        if seg.t1 < t + dt:
-            pattern.shift_after(t, t + dt - seg.t1)
+        if seg.kind == "SSP" and seg.t1 < t + LEAD * dt:
+            pattern.shift_after(t, t + LEAD * dt - seg.t1)
         ctx.glide_s = t - st.t_end
         # eq. (1) integrated further: a xdd + b x = r, with the glide ZMP and held feet
         terms = pattern.three_mass_terms(np.array([t]))

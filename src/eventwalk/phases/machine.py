@@ -58,6 +58,9 @@ class PhaseMachine:
         self.phases.update(extra_phases or {})
         self.ctx = PhaseContext(cfg=cfg, pattern=pattern)
         self.current: Phase = self.phases["DSP"]
+        self.pending: list[StepInfo] = []
+        """Steps whose SSP is over but whose swing foot has not touched down yet (clock-
+        timed modes walk on before the contact comes)."""
 
     @property
     def name(self) -> str:
@@ -88,6 +91,9 @@ class PhaseMachine:
     def _begin_step(self, sample: PatternSample) -> None:
         """A new SSP begins: remember its feet and planned window."""
         stance = sample.support
+        prev = self.ctx.current
+        if prev is not None and not prev.touched:
+            self.pending.append(prev)
         self.ctx.current = StepInfo(
             step=sample.step,
             swing="r" if stance == "l" else "l",
@@ -97,18 +103,28 @@ class PhaseMachine:
         )
 
     def _record_touchdown(self) -> None:
-        """Record the swing foot's touchdown once per step, and classify it."""
+        """Record each step's swing-foot touchdown once, and classify it."""
         ctx = self.ctx
+        for info in list(self.pending):
+            if ctx.contact[info.swing]:
+                self.pending.remove(info)
+                self._record(info, 0.0)
         cur = ctx.current
         if cur is None or cur.touched or not ctx.swing_touching():
             return
-        cur.touched = True
+        glide_s = max(ctx.t - cur.t1, 0.0) if self.current.name == "glide" else 0.0
+        self._record(cur, glide_s)
+
+    def _record(self, info: StepInfo, glide_s: float) -> None:
+        ctx = self.ctx
+        info.touched = True
         window = self.cfg.events.nominal_window
-        if ctx.t < cur.t1 - window:
+        if ctx.t < info.t1 - window:
             kind = "early"
-        elif ctx.t > cur.t1 + window:
+        elif ctx.t > info.t1 + window:
             kind = "late"
         else:
             kind = "nominal"
-        glide_s = max(ctx.t - cur.t1, 0.0) if self.current.name == "glide" else 0.0
-        ctx.events.append(StepEvent(step=cur.step, kind=kind, t_s=ctx.t, glide_s=glide_s))
+        event = StepEvent(step=info.step, kind=kind, t_s=ctx.t, glide_s=glide_s)
+        ctx.events.append(event)
+        ctx.events.sort(key=lambda e: e.step)
