@@ -64,7 +64,56 @@ def build_parser() -> argparse.ArgumentParser:
 
     model = sub.add_parser("model", help="write the generated MuJoCo model (MJCF)")
     model.add_argument("--out", type=Path, required=True, help="the MJCF file to write")
+
+    sweep = sub.add_parser("sweep", help="the platform-height sweep of a mode (Table 1)")
+    sweep.add_argument("--mode", default="all", help=f"{', '.join(MODES)} or all")
+    sweep.add_argument("--start", type=float, default=0.0, help="first height [m], 0..0.3")
+    sweep.add_argument("--increment", type=float, default=0.001,
+                       help="height step [m], 0.0001..0.3")
+    sweep.add_argument("--stop", type=float, default=0.15, help="last height [m], start..0.3")
+    _add_pool_flags(sweep)
+    sweep.add_argument("--out", type=Path, default=Path("out"),
+                       help="output folder (default out/)")
+    sweep.add_argument("--db", type=Path, default=None,
+                       help="results store (default <out>/sweeps.sqlite)")
+    sweep.add_argument("--json", type=Path, help="write the sweep result here")
+    sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+
+    rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
+    rep.add_argument("--out", type=Path, required=True, help="output folder (report.md)")
+    rep.add_argument("--quick", action="store_true",
+                     help="0.5 cm increments up to 10 cm (a few minutes)")
+    rep.add_argument("--workers", type=int, default=None,
+                     help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
     return parser
+
+
+MAX_WORKERS = 256
+SWEEP_MAX_HEIGHT = 0.3
+SWEEP_MIN_INCREMENT = 0.0001
+
+
+def _add_pool_flags(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--workers", type=int, default=None,
+                   help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
+    p.add_argument("--executor", default="local", help="local (process pool) or ray")
+    p.add_argument("--address", default=None, help="ray cluster address (--executor ray)")
+
+
+def _workers(args: argparse.Namespace) -> int:
+    import os
+
+    n = args.workers if args.workers is not None else (os.cpu_count() or 1)
+    if not 1 <= n <= MAX_WORKERS:
+        raise UsageError(f"--workers {n} is out of range [1, {MAX_WORKERS}]")
+    return int(n)
+
+
+def _check_height_flag(flag: str, value: float, lo: float, hi: float) -> None:
+    import math
+
+    if not (math.isfinite(value) and lo <= value <= hi):
+        raise UsageError(f"{flag} {value!r} is out of range [{lo:g}, {hi:g}] (metres)")
 
 
 def config_from_args(args: argparse.Namespace) -> RunConfig:
@@ -107,19 +156,26 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
     viewer = None
     if args.view:
-        from eventwalk.sim.viewer import open_viewer
+        from eventwalk.sim.viewer import ViewerUnavailable, open_viewer
 
-        viewer = open_viewer()
-    need_log = args.log is not None or args.plot is not None
-    result, log = run_walk(
-        cfg,
-        terrain,
-        seed=args.seed,
-        keep_log=need_log or True,
-        video_path=args.video,
-        viewer=viewer,
-        height_m=args.height or 0.0,
-    )
+        try:
+            viewer = open_viewer()
+        except ViewerUnavailable as e:
+            raise UsageError(f"--view: {e}") from None
+    from eventwalk.sim.render import RenderUnavailable
+
+    try:
+        result, log = run_walk(
+            cfg,
+            terrain,
+            seed=args.seed,
+            keep_log=True,  # the ZMP metrics of the result need it
+            video_path=args.video,
+            viewer=viewer,
+            height_m=args.height or 0.0,
+        )
+    except RenderUnavailable as e:
+        raise UsageError(f"--video: {e}") from None
     out: dict[str, Any] = result.to_dict()
     if args.json is not None:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
@@ -160,6 +216,92 @@ def cmd_model(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from eventwalk.experiments.executors import EXECUTORS
+
+    modes = list(MODES) if args.mode == "all" else [args.mode]
+    if args.mode != "all" and args.mode not in MODES:
+        raise UsageError(f"--mode {args.mode!r} is not one of {', '.join(MODES)}, all")
+    _check_height_flag("--start", args.start, 0.0, SWEEP_MAX_HEIGHT)
+    _check_height_flag("--increment", args.increment, SWEEP_MIN_INCREMENT, SWEEP_MAX_HEIGHT)
+    _check_height_flag("--stop", args.stop, 0.0, SWEEP_MAX_HEIGHT)
+    if args.stop < args.start:
+        raise UsageError(f"--stop {args.stop!r} is below --start {args.start!r}")
+    workers = _workers(args)
+    if args.executor not in EXECUTORS:
+        raise UsageError(f"--executor {args.executor!r} is not one of {', '.join(EXECUTORS)}")
+    if args.address is not None and args.executor != "ray":
+        raise UsageError("--address applies to --executor ray only")
+    if args.seed < 0:
+        raise UsageError(f"--seed {args.seed} is out of range [0, 2**63)")
+    db = args.db if args.db is not None else args.out / "sweeps.sqlite"
+    if db.is_dir():
+        raise UsageError(f"--db {db} is a folder, expected a file")
+    _check_writable("--json", args.json)
+
+    from eventwalk.experiments.executors import make_executor
+    from eventwalk.experiments.reproduce import SweepProgressPrinter, sweep_modes, sweep_summary
+    from eventwalk.experiments.store import RunStore
+
+    try:
+        executor = make_executor(args.executor, workers, args.address)
+    except ConfigError as e:
+        raise UsageError(str(e)) from None
+    progress = SweepProgressPrinter(sys.stderr)
+    try:
+        with RunStore(db) as store:
+            results, _ = sweep_modes(
+                modes, args.start, args.increment, args.stop, executor=executor, store=store,
+                seed=args.seed, progress=progress,
+            )
+    except KeyboardInterrupt:
+        progress.finish()
+        print(f"eventwalk: interrupted; the finished runs are stored in {db} (a rerun "
+              "resumes)", file=sys.stderr)
+        return 130
+    except ConfigError as e:
+        progress.finish()
+        raise UsageError(str(e)) from None
+    except Exception as e:
+        progress.finish()
+        from eventwalk.experiments.scenarios import one_line
+
+        print(f"eventwalk: error: a run failed: {one_line(e)} (finished runs are stored in "
+              f"{db}; a rerun resumes)", file=sys.stderr)
+        return 1
+    finally:
+        executor.close()
+    if args.json is not None:
+        out = (results[modes[0]].to_dict() if args.mode != "all"
+               else {"modes": {m: r.to_dict() for m, r in results.items()}})
+        args.json.write_text(json.dumps(out, indent=2) + "\n")
+    for m in modes:
+        print(sweep_summary(results[m]))
+    return 0
+
+
+def cmd_reproduce(args: argparse.Namespace) -> int:
+    workers = _workers(args)
+    if args.out.exists() and not args.out.is_dir():
+        raise UsageError(f"--out {args.out} is a file, expected a folder")
+    from eventwalk.experiments.reproduce import ReproduceSettings, reproduce, stderr_progress
+
+    command = "eventwalk reproduce --out " + str(args.out) + (" --quick" if args.quick else "")
+    command += f" --workers {workers}"
+    res = reproduce(
+        ReproduceSettings(out=args.out, quick=args.quick, workers=workers, command=command),
+        stderr_progress(),
+    )
+    from eventwalk.experiments.reproduce import sweep_summary
+
+    for mode in res.sweeps:
+        print(sweep_summary(res.sweeps[mode]))
+    for mode, err in res.errors.items():
+        print(f"{mode}: sweep failed: {err}")
+    print(f"wrote {res.report} ({res.wall_time_s:.1f} s)")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
@@ -168,6 +310,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return cmd_walk(args)
         if args.command == "model":
             return cmd_model(args)
+        if args.command == "sweep":
+            return cmd_sweep(args)
+        if args.command == "reproduce":
+            return cmd_reproduce(args)
         raise UsageError(f"unknown command {args.command}")
     except UsageError as e:
         print(f"eventwalk: error: {e}", file=sys.stderr)
@@ -175,6 +321,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("eventwalk: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # output piped into e.g. head
+        return 0
 
 
 if __name__ == "__main__":

@@ -211,6 +211,13 @@ class EventConfig:
     """Minimum DSP duration ``t_min`` of eq. (3) [s] (one control cycle)."""
     glide_lower_speed: float = 0.5
     """Speed at which the force control lowers a gliding swing foot at most [m/s]."""
+    glide_force_gain: float = 3e-3
+    """Vertical admittance ``K_F`` lowering a gliding swing foot [m / (N s)]: with the load
+    shifting towards the foot over a DSP's duration it reaches ``glide_lower_speed`` after
+    about a quarter of it."""
+    glide_lateral: bool = False
+    """Apply the orbital-energy foothold rule (eqs. 7-9) in the frontal plane too (the paper
+    derives it in the sagittal plane only)."""
     glide_body_share: float = 0.5
     """Share of a gliding swing foot's descent by which the upper body is lowered too (as
     the DSP's force-difference law shares it between the legs)."""
@@ -232,6 +239,7 @@ class EventConfig:
         check_range("events.glide_lower_speed", self.glide_lower_speed, 0.0, 2.0)
         check_range("events.nominal_window", self.nominal_window, 0.0, 0.2)
         check_range("events.glide_body_share", self.glide_body_share, 0.0, 1.0)
+        check_range("events.glide_force_gain", self.glide_force_gain, 0.0, 0.1)
         check_range("events.stop_time", self.stop_time, 0.001, 0.5)
 
 

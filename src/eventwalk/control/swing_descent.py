@@ -8,7 +8,7 @@ control, limited in speed::
 
     d(d)/dt = min(v_max, K_F max(F_d - F, 0)),    0 <= d <= d_max
 
-(``K_F`` = ``ControlConfig.force_gain``, ``v_max`` = ``EventConfig.glide_lower_speed``,
+(``K_F`` = ``EventConfig.glide_force_gain``, ``v_max`` = ``EventConfig.glide_lower_speed``,
 ``d_max`` = ``ControlConfig.max_glide_dz``). As the DSP's force-difference law does, the
 descent is shared between the legs: the upper body is lowered by ``beta d``
 (``EventConfig.glide_body_share``), the swing foot by ``d`` in the world, so the swing leg
@@ -32,7 +32,7 @@ class SwingDescent:
     """The lowering of a gliding swing foot and of the upper body with it."""
 
     def __init__(self, control: ControlConfig, events: EventConfig, dt: float) -> None:
-        self.gain = control.force_gain
+        self.gain = events.glide_force_gain
         self.limit = control.max_glide_dz
         self.speed = events.glide_lower_speed
         self.beta = events.glide_body_share

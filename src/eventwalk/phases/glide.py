@@ -132,8 +132,9 @@ class Glide(Phase):
         st.cog_pos[:2] += st.cog_vel[:2] * dt
         st.cog_pos[2] = sample.cog_pos[2]
         st.zmp = np.asarray(terms.refs.zmp[0], dtype=np.float64)
-        # eqs. (7)-(9): the swing foothold that keeps the orbital energy
-        for i in (0, 1):
+        # eqs. (7)-(9): the swing foothold that keeps the orbital energy (x; y as well when
+        # EventConfig.glide_lateral)
+        for i in (0, 1) if cfg.events.glide_lateral else (0,):
             out = glide_foothold(
                 st.refs[i],
                 float(st.foot_planned[i]),
