@@ -17,12 +17,13 @@ at ``x`` covers ``[x - 0.07, x + 0.15]``.
   at 0.90, fully on the platform) and the one at 1.05 (heel at 0.98, fully below), 4 cm
   from each: the third full step lands 0.3 m ahead of the last one on the platform, at the
   ground a height ``height`` below the planned one (the paper's late contact).
-* :func:`obstacle`: the platform, then a low box on the ground (default 3 cm high) at
+* :func:`obstacle`: the platform, then a low box on the ground (default 2 cm high) at
   ``x`` in ``DEFAULT_OBSTACLE_X = (1.54, 1.84)``, across the whole width: the foothold at
   1.65 (two steps after the drop, sole ``[1.58, 1.80]``) lands fully on it, 4 cm from
   each of its ends, while its neighbours at 1.35 (toe 1.50) and 1.95 (heel 1.88) stay on
   the ground, 4 cm clear of it (late contact at 1.05, then an early contact at 1.65:
-  paper Fig. 10-11).
+  paper Fig. 10-11). The trailing foot's toe is only 4 cm from the box when it lifts off
+  to step over it, which a higher box catches: 2 cm is cleared.
 
 Terrain files (TOML, see :func:`load_toml`)::
 
@@ -60,7 +61,7 @@ PLATFORM_BACK = -1.0
 """Platform's back end [m]."""
 PLATFORM_HALF_WIDTH = 0.6
 """Platform (and obstacle) half width in ``y`` [m]."""
-DEFAULT_OBSTACLE_HEIGHT = 0.03
+DEFAULT_OBSTACLE_HEIGHT = 0.02
 """Height of the unexpected obstacle [m]."""
 DEFAULT_OBSTACLE_X = (1.54, 1.84)
 """Obstacle's extent in ``x`` [m]: the foothold at 1.65 (sole 1.58 to 1.80) lands on it."""

@@ -1,0 +1,73 @@
+"""The acceptance figures of the flat-ground and event-walking issues, measured in one run.
+
+Flat ground, 20 steps, default gait (0.3 m, 0.8 s) and fast gait (0.4 m, 0.6 s), each mode:
+fall, joint limit, max |pitch|, max |roll|, ZMP RMS (x, y), share of cycles with the measured
+ZMP outside the support polygon. Then the platform drops the event issue names. Prints a
+Markdown table. Run: ``python scripts/acceptance.py [--workers 2] [--quick]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+from concurrent.futures import ProcessPoolExecutor
+from typing import Any
+
+from eventwalk.config import MODES, GaitConfig, RunConfig
+from eventwalk.experiments.walk import run_walk
+from eventwalk.sim.terrain import flat, obstacle, platform
+
+GAITS = {"default": (0.3, 0.8), "fast": (0.4, 0.6)}
+
+
+def flat_run(mode: str, gait: str, steps: int) -> dict[str, Any]:
+    length, period = GAITS[gait]
+    g = dataclasses.replace(GaitConfig(), n_steps=steps, step_length=length, step_time=period)
+    r, _ = run_walk(RunConfig(mode=mode, gait=g), flat())
+    return {"mode": mode, "gait": gait, **r.to_dict()}
+
+
+def drop_run(mode: str, terrain: str, height: float) -> dict[str, Any]:
+    t = platform(height) if terrain == "platform" else obstacle(height)
+    g = dataclasses.replace(GaitConfig(), n_steps=10)
+    r, _ = run_walk(RunConfig(mode=mode, gait=g), t, keep_log=False)
+    return {"mode": mode, "terrain": terrain, "height": height, **r.to_dict()}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--steps", type=int, default=20)
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args()
+    flat_jobs = [(m, g, args.steps) for g in GAITS for m in MODES]
+    drop_jobs = [(m, "platform", h) for h in (0.02, 0.08) for m in MODES]
+    drop_jobs += [(m, "obstacle", 0.03) for m in MODES]
+    with ProcessPoolExecutor(args.workers) as ex:
+        flats = list(ex.map(flat_run, *zip(*flat_jobs, strict=True)))
+        drops = list(ex.map(drop_run, *zip(*drop_jobs, strict=True)))
+    print("| gait | mode | fell | joint limit | max abs pitch | max abs roll | ZMP RMS x | "
+          "ZMP RMS y | ZMP outside | RTF |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for r in flats:
+        print(f"| {r['gait']} | {r['mode']} | {r['fell']} | {r['joint_limit']} | "
+              f"{r['max_abs_pitch_deg']:.2f} deg | {r['max_abs_roll_deg']:.2f} deg | "
+              f"{r['zmp_rms_x_m'] * 100:.2f} cm | {r['zmp_rms_y_m'] * 100:.2f} cm | "
+              f"{r['zmp_outside_share'] * 100:.1f} % | {r['realtime_factor']:.1f} |")
+    print()
+    print("| terrain | height | mode | fell | joint limit | max abs pitch | late events "
+          "(glide s) |")
+    print("|---|---|---|---|---|---|---|")
+    for r in drops:
+        late = [f"{e['step']}:{e['glide_s']:.3f}" for e in r["events"] if e["kind"] == "late"]
+        print(f"| {r['terrain']} | {r['height'] * 100:.0f} cm | {r['mode']} | {r['fell']} | "
+              f"{r['joint_limit']} {r['limited_joints'] or ''} | "
+              f"{r['max_abs_pitch_deg']:.2f} deg | {', '.join(late)} |")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"flat": flats, "drops": drops}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()
