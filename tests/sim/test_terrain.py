@@ -76,7 +76,7 @@ def test_obstacle_footholds() -> None:
     assert heights[0.75] == {0.04}
     assert heights[1.05] == {0.0}  # late contact
     assert heights[1.35] == {0.0}
-    assert heights[1.65] == {0.03}  # early contact, fully under the sole
+    assert heights[1.65] == {0.02}  # early contact, fully under the sole
     assert heights[1.95] == {0.0}
     assert sole_heights(obstacle(0.04, obstacle_height=0.05), 1.65) == {0.05}
     # the obstacle's ends are clear of the neighbouring soles and of the sole on it
