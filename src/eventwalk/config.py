@@ -137,10 +137,10 @@ class ControlConfig:
     """Inclination control, proportional gain [N m / rad]."""
     incl_kd: float = 60.0
     """Inclination control, derivative gain [N m s / rad]."""
-    torque_gain: float = 0.003
+    torque_gain: float = 0.006
     """Foot torque admittance ``K_T`` about y (pitch: the CoP along the foot) [rad / (N m s)]
     (the method's 0.02 is for Lola's softer feet; with these contacts it oscillates)."""
-    torque_gain_roll: float = 0.003
+    torque_gain_roll: float = 0.002
     """Foot torque admittance ``K_T`` about x (roll: the CoP across the foot) [rad / (N m s)]."""
     torque_tau: float = 0.2
     """Foot torque admittance return time constant ``tau`` [s]."""
@@ -158,6 +158,11 @@ class ControlConfig:
     max_foot_dz_rate: float = 0.06
     """Speed limit of the force-difference admittance [m/s] (``K_F m g`` with Lola's
     ``K_F ~ 1e-4``): a foot that finds no ground in the DSP is lowered this fast."""
+    touchdown_speed: float = 0.1
+    """In double support, a foot whose load share rises but which carries less than
+    ``touchdown_force`` is lowered at least this fast [m/s] (0 disables)."""
+    touchdown_force: float = 50.0
+    """Normal force [N] below which a foot taking the load has not found the ground."""
     max_foot_dz: float = 0.05
     """Clamp on the admittance foot height change in double support [m]."""
     max_glide_dz: float = 0.12
@@ -182,6 +187,8 @@ class ControlConfig:
         check_range("control.swing_release", self.swing_release, 0.002, 1.0)
         check_range("control.max_foot_rotation", self.max_foot_rotation, 0.0, 0.5)
         check_range("control.max_foot_dz", self.max_foot_dz, 0.0, 0.2)
+        check_range("control.touchdown_speed", self.touchdown_speed, 0.0, 2.0)
+        check_range("control.touchdown_force", self.touchdown_force, 0.0, 600.0)
         check_range("control.max_foot_dz_rate", self.max_foot_dz_rate, 0.001, 10.0)
         check_range("control.max_glide_dz", self.max_glide_dz, 0.0, 0.3)
         check_range("control.cop_back", self.cop_back, 0.0, 0.3)
@@ -215,9 +222,10 @@ class EventConfig:
     """Vertical admittance ``K_F`` lowering a gliding swing foot [m / (N s)]: with the load
     shifting towards the foot over a DSP's duration it reaches ``glide_lower_speed`` after
     about a quarter of it."""
-    glide_lateral: bool = False
+    glide_lateral: bool = True
     """Apply the orbital-energy foothold rule (eqs. 7-9) in the frontal plane too (the paper
-    derives it in the sagittal plane only)."""
+    derives it in the sagittal plane, "equivalent for the frontal plane"): without it the
+    CoG's sideways drift during a long glide tips the robot over its landing foot."""
     glide_body_share: float = 0.5
     """Share of a gliding swing foot's descent by which the upper body is lowered too (as
     the DSP's force-difference law shares it between the legs)."""
