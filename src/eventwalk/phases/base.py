@@ -52,6 +52,52 @@ class Command:
     """The swing foot is lowered by the force control until it touches (glide phase)."""
 
 
+assert Command.__slots__ == (
+    "phase", "step", "zmp", "cog_pos", "cog_vel", "cog_acc", "foot_left", "foot_right",
+    "load_left", "force_left", "force_right", "swing", "lower_swing",
+)  # fmt: skip
+_new = object.__new__
+(
+    _set_phase, _set_step, _set_zmp, _set_cog_pos, _set_cog_vel, _set_cog_acc,
+    _set_foot_left, _set_foot_right, _set_load_left, _set_force_left, _set_force_right,
+    _set_swing, _set_lower_swing,
+) = (getattr(Command, f).__set__ for f in Command.__slots__)  # fmt: skip
+
+
+def new_command(
+    phase: str,
+    step: int,
+    zmp: FloatArray,
+    cog_pos: FloatArray,
+    cog_vel: FloatArray,
+    cog_acc: FloatArray,
+    foot_left: FloatArray,
+    foot_right: FloatArray,
+    load_left: float,
+    force_left: bool,
+    force_right: bool,
+    swing: str | None = None,
+    lower_swing: bool = False,
+) -> Command:
+    """``Command(...)`` (positional), built field by field: the same record, several times
+    faster than the frozen dataclass's ``__init__`` (1 kHz)."""
+    c = _new(Command)
+    _set_phase(c, phase)
+    _set_step(c, step)
+    _set_zmp(c, zmp)
+    _set_cog_pos(c, cog_pos)
+    _set_cog_vel(c, cog_vel)
+    _set_cog_acc(c, cog_acc)
+    _set_foot_left(c, foot_left)
+    _set_foot_right(c, foot_right)
+    _set_load_left(c, load_left)
+    _set_force_left(c, force_left)
+    _set_force_right(c, force_right)
+    _set_swing(c, swing)
+    _set_lower_swing(c, lower_swing)
+    return c
+
+
 @dataclass(slots=True)
 class StepEvent:
     """How one step's touchdown went: ``kind`` is ``nominal``, ``early`` or ``late``."""
@@ -125,11 +171,19 @@ class PhaseContext:
         return self.t >= cur.t0 + share * (cur.t1 - cur.t0)
 
     def replan_from_last(self) -> None:
-        """Replan the CoG from the state commanded in the previous cycle (continuity)."""
+        """Replan the CoG from the state commanded in the previous cycle (continuity).
+
+        That state is one control cycle old: it is carried forward to ``t`` (otherwise the
+        new plan starts at ``t`` where the old one was at ``t - dt``, a one-cycle stop of the
+        commanded CoG at every step).
+        """
         last = self.last
         if last is None:
             return
-        self.pattern.replan(self.t, last.cog_pos[:2], last.cog_vel[:2], last.cog_acc[:2])
+        dt = self.cfg.sim.control_dt
+        p = last.cog_pos[:2] + dt * last.cog_vel[:2] + (0.5 * dt * dt) * last.cog_acc[:2]
+        v = last.cog_vel[:2] + dt * last.cog_acc[:2]
+        self.pattern.replan(self.t, p, v, last.cog_acc[:2])
 
 
 class Phase(ABC):
