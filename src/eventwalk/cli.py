@@ -2,7 +2,9 @@
 
 Bad input never gives a traceback: every problem is one line naming the flag (or the
 config field, or the terrain file entry) and its allowed range, exit status 2. A diverging
-simulation stops with a one-line message and exit status 3.
+simulation stops with a one-line message and exit status 3. ``sweep``: a run that raises
+gives a one-line message and exit status 1, Ctrl-C exit status 130; the finished runs stay
+in the store either way.
 """
 
 from __future__ import annotations
