@@ -158,7 +158,7 @@ class ControlConfig:
     max_foot_dz_rate: float = 0.06
     """Speed limit of the force-difference admittance [m/s] (``K_F m g`` with Lola's
     ``K_F ~ 1e-4``): a foot that finds no ground in the DSP is lowered this fast."""
-    touchdown_speed: float = 0.1
+    touchdown_speed: float = 0.0
     """In double support, a foot whose load share rises but which carries less than
     ``touchdown_force`` is lowered at least this fast [m/s] (0 disables)."""
     touchdown_force: float = 50.0

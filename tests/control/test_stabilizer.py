@@ -7,6 +7,7 @@ from eventwalk.config import ControlConfig
 from eventwalk.control.stabilizer import (
     FootMeasurement,
     Stabilizer,
+    clip_cop,
     desired_foot_moment,
     inclination_moment,
     measured_foot_moment,
@@ -74,3 +75,89 @@ def test_force_difference_lowers_the_underloaded_foot():
     off = _step(st, cop_x=0.0, n=20, both=True)
     assert off.dz_left < 0.0 < off.dz_right
     assert off.dz_left == pytest.approx(-off.dz_right)
+
+
+def test_reference_cop_is_kept_inside_the_sole():
+    cfg = ControlConfig(cop_back=0.05, cop_front=0.08, cop_side=0.055)
+    foot = np.array([1.0, -0.095])
+    # inside: unchanged
+    assert clip_cop(np.array([1.03, -0.08]), foot, cfg) == pytest.approx([1.03, -0.08])
+    # the first DSP's ramp starts between the feet: 9.5 cm inside the right foot
+    assert clip_cop(np.array([1.0, 0.0]), foot, cfg) == pytest.approx([1.0, -0.04])
+    assert clip_cop(np.array([0.9, -0.2]), foot, cfg) == pytest.approx([0.95, -0.15])
+    assert clip_cop(np.array([1.2, -0.095]), foot, cfg) == pytest.approx([1.08, -0.095])
+
+
+def test_unreachable_reference_cop_does_not_wind_up_the_roll():
+    # the right foot is asked for a CoP 9.5 cm inside it (beyond its sole) while its CoP
+    # is 5 cm inside: the clipped reference (5.5 cm) leaves an error of 0.5 cm, not 4.5 cm
+    feet = {"l": np.array([0.0, 0.095]), "r": np.array([0.0, -0.095])}
+    meas = {
+        "l": FootMeasurement(300.0, np.array([0.0, 0.095])),
+        "r": FootMeasurement(300.0, np.array([0.0, -0.095 + 0.05])),
+    }
+
+    def roll_after(cfg: ControlConfig) -> float:
+        st = Stabilizer(cfg, total_mass=600.0 / 9.81, dt=0.001)
+        for _ in range(100):
+            st.update(
+                roll=0.0, pitch=0.0, roll_rate=0.0, pitch_rate=0.0,
+                cop_ref={"l": np.array([0.0, 0.095]), "r": np.array([0.0, 0.0])},
+                load_left=0.5, contact={"l": True, "r": True},
+                force_controlled={"l": True, "r": True}, feet_xy=feet, meas=meas,
+            )
+        return float(st.rot["r"][0])
+
+    clipped = roll_after(ControlConfig())
+    unclipped = roll_after(ControlConfig(cop_side=0.2))
+    assert clipped < 0.0  # still pushes the CoP inwards, towards the reference
+    assert abs(clipped) < 0.25 * abs(unclipped)
+
+
+def test_roll_and_pitch_gains_are_separate():
+    feet = {"l": np.array([0.0, 0.1]), "r": np.array([0.0, -0.1])}
+    # CoP 2 cm behind and 1 cm outside the reference
+    meas = {
+        "l": FootMeasurement(600.0, np.array([-0.02, 0.11])),
+        "r": FootMeasurement(0.0, np.array([np.nan, np.nan])),
+    }
+    st = Stabilizer(
+        ControlConfig(torque_gain=0.006, torque_gain_roll=0.0), total_mass=600.0 / 9.81,
+        dt=0.001,
+    )
+    st.update(
+        roll=0.0, pitch=0.0, roll_rate=0.0, pitch_rate=0.0,
+        cop_ref={"l": np.array([0.0, 0.1]), "r": np.array([0.0, -0.1])}, load_left=1.0,
+        contact={"l": True, "r": False}, force_controlled={"l": True, "r": False},
+        feet_xy=feet, meas=meas,
+    )
+    assert st.rot["l"][0] == 0.0
+    assert st.rot["l"][1] > 0.0
+
+
+def test_touchdown_lowers_a_foot_that_takes_load_without_ground():
+    # DSP, the load moving to the left foot, which has not found the ground (0 N)
+    feet = {"l": np.array([0.3, 0.1]), "r": np.array([0.0, -0.1])}
+    meas = {
+        "l": FootMeasurement(0.0, np.array([np.nan, np.nan])),
+        "r": FootMeasurement(600.0, np.array([0.0, -0.1])),
+    }
+
+    def dz_left(cfg: ControlConfig) -> float:
+        st = Stabilizer(cfg, total_mass=600.0 / 9.81, dt=0.001)
+        off = None
+        for k in range(10):
+            off = st.update(
+                roll=0.0, pitch=0.0, roll_rate=0.0, pitch_rate=0.0,
+                cop_ref={"l": feet["l"], "r": feet["r"]}, load_left=0.01 * k,
+                contact={"l": False, "r": True}, force_controlled={"l": True, "r": True},
+                feet_xy=feet, meas=meas,
+            )
+        assert off is not None
+        return off.dz_left
+
+    slow = dz_left(ControlConfig(touchdown_speed=0.0))
+    fast = dz_left(ControlConfig(touchdown_speed=0.1))
+    assert fast < slow < 0.0
+    # about 9 cycles at 0.1 m/s on top (the first cycle has no rising share yet)
+    assert slow - fast == pytest.approx(0.5 * 9 * 0.1e-3, rel=0.05)

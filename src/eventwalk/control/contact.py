@@ -9,8 +9,10 @@ where the ground is.
 
 from __future__ import annotations
 
+import numpy as np
+
 from eventwalk.config import EventConfig
-from eventwalk.records import SensorRecord
+from eventwalk.records import FloatArray, SensorRecord
 
 
 class FootContact:
@@ -47,7 +49,18 @@ class ContactDetector:
         self.right = FootContact(cfg)
 
     def update(self, s: SensorRecord) -> dict[str, bool]:
+        hl, tl = _pair(s.sole_left)
+        hr, tr = _pair(s.sole_right)
         return {
-            "l": self.left.update(float(s.ft_left.force[2]), *map(float, s.sole_left)),
-            "r": self.right.update(float(s.ft_right.force[2]), *map(float, s.sole_right)),
+            "l": self.left.update(float(s.ft_left.force[2]), hl, tl),
+            "r": self.right.update(float(s.ft_right.force[2]), hr, tr),
         }
+
+
+def _pair(a: FloatArray) -> tuple[float, float]:
+    """A sole reading ``(heel, toe)`` as floats."""
+    if type(a) is np.ndarray:
+        h, t = a.tolist()
+        return float(h), float(t)
+    h, t = map(float, a)
+    return h, t

@@ -23,8 +23,8 @@ import numpy as np
 from eventwalk.config import RunConfig
 from eventwalk.control import ik
 from eventwalk.control.contact import ContactDetector
-from eventwalk.control.estimation import Estimate, StateEstimator
-from eventwalk.control.kinematics import rpy_to_matrix
+from eventwalk.control.estimation import Estimate, EstimateParts, StateEstimator
+from eventwalk.control.kinematics import rpy_to_matrix, rpy_to_rows
 from eventwalk.control.lumping import lump_three_mass
 from eventwalk.control.stabilizer import FootMeasurement, FootOffsets, Stabilizer
 from eventwalk.control.swing_descent import SwingDescent
@@ -37,7 +37,10 @@ from eventwalk.records import CommandRecord, FloatArray, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
 
 _EYE = np.eye(3)
+_EYE9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 _QUAT_ID = np.array([1.0, 0.0, 0.0, 0.0])
+_QUAT_ID4 = (1.0, 0.0, 0.0, 0.0)
+Vec = tuple[float, float, float]
 VELOCITY_FILTER = 0.05
 """Per-cycle gain of the first-order filter on the velocity feedforward (20 ms at 1 kHz)."""
 TOE_OFF_MARGIN = math.radians(3.0)
@@ -68,6 +71,26 @@ class Telemetry:
     fz_left: float
     fz_right: float
     joint_limit: bool
+
+
+# fast construction of the per-cycle frozen records (every field set, as their __init__ does)
+_new = object.__new__
+assert Telemetry.__slots__ == (
+    "t", "phase", "step", "zmp_ref", "zmp", "cog_ref", "cog", "pitch_deg", "roll_deg",
+    "contact_left", "contact_right", "fz_left", "fz_right", "joint_limit",
+)  # fmt: skip
+_TEL_SET = tuple(getattr(Telemetry, f).__set__ for f in Telemetry.__slots__)
+assert FootMeasurement.__slots__ == ("fz", "cop")
+_set_meas_fz, _set_meas_cop = (getattr(FootMeasurement, f).__set__ for f in ("fz", "cop"))
+assert CommandRecord.__slots__ == ("q_des", "qd_des")
+_set_q_des, _set_qd_des = (getattr(CommandRecord, f).__set__ for f in ("q_des", "qd_des"))
+
+
+def _measurement(fz: float, cop: FloatArray) -> FootMeasurement:
+    m = _new(FootMeasurement)
+    _set_meas_fz(m, fz)
+    _set_meas_cop(m, cop)
+    return m
 
 
 class WalkingController:
@@ -112,13 +135,19 @@ class WalkingController:
         self.descent = SwingDescent(cfg.control, cfg.events, self.dt)
         self.contacts = ContactDetector(cfg.events)
         self.stabilizer = Stabilizer(cfg.control, float(model.body_mass.sum()), self.dt)
-        self.anchor = {"l": left0 + self.ankle, "r": right0 + self.ankle}
+        self.anchor: dict[str, FloatArray | Vec] = {
+            "l": left0 + self.ankle,
+            "r": right0 + self.ankle,
+        }
         self.joint_limit = False
         self.limited_joints: set[str] = set()
         self.q_min = np.full(len(q_stand), np.inf)
         self.q_max = np.full(len(q_stand), -np.inf)
         self.telemetry: Telemetry | None = None
-        self.estimate: Estimate | None = None
+        self._parts: EstimateParts | None = None
+        self._estimate_rec: Estimate | None = None
+        self._model_com_of: tuple[Command, Vec] | None = None
+        """The last command's three-mass CoM (computed once per cycle)."""
 
     # ------------------------------------------------------------------ setup
     def _standing_q(self, body: FloatArray, ground_z: float) -> FloatArray:
@@ -133,12 +162,36 @@ class WalkingController:
 
     def model_com(self, cmd: Command) -> FloatArray:
         """Whole-body centre of mass of the three-mass model for a command (eq. 1's masses)."""
+        return np.array(self._model_com(cmd))
+
+    def _model_com(self, cmd: Command) -> Vec:
+        """:meth:`model_com` in scalar arithmetic (the same operations per axis)."""
         m = self.masses
+        mb, mf = m.m_body, m.m_foot
+        tot = mb + 2.0 * mf
+        c0, c1, c2 = cmd.cog_pos.tolist()
+        l0, l1, l2 = cmd.foot_left.tolist()
+        r0, r1, r2 = cmd.foot_right.tolist()
+        o0, o1, o2 = self.foot_mass_offset.tolist()
         return (
-            m.m_body * cmd.cog_pos
-            + m.m_foot * (cmd.foot_left + self.foot_mass_offset)
-            + m.m_foot * (cmd.foot_right + self.foot_mass_offset)
-        ) / (m.m_body + 2.0 * m.m_foot)
+            (mb * c0 + mf * (l0 + o0) + mf * (r0 + o0)) / tot,
+            (mb * c1 + mf * (l1 + o1) + mf * (r1 + o1)) / tot,
+            (mb * c2 + mf * (l2 + o2) + mf * (r2 + o2)) / tot,
+        )
+
+    @property
+    def estimate_parts(self) -> EstimateParts | None:
+        """The last cycle's state estimate as computed (:class:`EstimateParts`; cheaper to
+        read than :attr:`estimate`)."""
+        return self._parts
+
+    @property
+    def estimate(self) -> Estimate | None:
+        """The last cycle's state estimate (the record is built when first asked for)."""
+        est = self._estimate_rec
+        if est is None and self._parts is not None:
+            est = self._estimate_rec = self._parts.record()
+        return est
 
     def initial_pose(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(base_pos, base_quat, q)`` of the robot standing at the start of the walk."""
@@ -172,24 +225,45 @@ class WalkingController:
         kinematics per cycle; at 1 kHz it converges within a few cycles and removes the
         error of lumping the thighs into the upper body).
         """
+        # scalar arithmetic throughout, operation for operation that of the array expressions
+        # ``body = cog_pos - body_offset + com_correction``, ``ankle = foot + ankle offset``
         p = self.robot
-        body = cmd.cog_pos - self.body_offset + self.com_correction
-        al = cmd.foot_left + self.ankle
-        ar = cmd.foot_right + self.ankle
+        cc = self.com_correction
+        c0, c1, c2 = cc.tolist()
+        g0, g1, g2 = cmd.cog_pos.tolist()
+        b0, b1, b2 = self.body_offset.tolist()
+        body = (g0 - b0 + c0, g1 - b1 + c1, g2 - b2 + c2)
+        k0, k1, k2 = self.ankle.tolist()
+        l0, l1, l2 = cmd.foot_left.tolist()
+        r0, r1, r2 = cmd.foot_right.tolist()
         if offsets is None:
-            rl = rr = _EYE
+            al = (l0 + k0, l1 + k1, l2 + k2)
+            ar = (r0 + k0, r1 + k1, r2 + k2)
+            rl = rr = _EYE9
         else:
-            al = al.copy()
-            ar = ar.copy()
-            al[2] += offsets.dz_left
-            ar[2] += offsets.dz_right
-            rl = rpy_to_matrix(float(offsets.rot_left[0]), float(offsets.rot_left[1]), 0.0)
-            rr = rpy_to_matrix(float(offsets.rot_right[0]), float(offsets.rot_right[1]), 0.0)
-        res = ik.solve(p, body, _EYE, al, rl, ar, rr)
-        if cmd.swing is not None and cmd.phase == "SSP":
-            res = self._toe_off(res, cmd.swing, body, al, rl, ar, rr)
-        com = self.estimator.com(res.q, body, _QUAT_ID)
-        self.com_correction += COM_CORRECTION_GAIN * (self.model_com(cmd) - com)
+            al = (l0 + k0, l1 + k1, l2 + k2 + offsets.dz_left)
+            ar = (r0 + k0, r1 + k1, r2 + k2 + offsets.dz_right)
+            rol, ror = offsets.rot_left.tolist(), offsets.rot_right.tolist()
+            rl = rpy_to_rows(rol[0], rol[1], 0.0)
+            rr = rpy_to_rows(ror[0], ror[1], 0.0)
+        res = ik.solve_scalar(p, body, _EYE9, al, rl, ar, rr)
+        sw = cmd.swing
+        if (
+            sw is not None
+            and cmd.phase == "SSP"
+            and not float(res.q[_ANKLE_PITCH[sw]]) >= self._ankle_lo + TOE_OFF_MARGIN
+        ):  # (the toe-off's own early return, checked before building its arrays)
+            res = self._toe_off(
+                res, sw, np.array(body), np.array(al), np.array(rl).reshape(3, 3),
+                np.array(ar), np.array(rr).reshape(3, 3),
+            )  # fmt: skip
+        m0, m1, m2 = self.estimator.com_scalar(res.q, body, _QUAT_ID4)
+        mc = self._model_com(cmd)
+        self._model_com_of = (cmd, mc)
+        gain = COM_CORRECTION_GAIN
+        cc[0] = c0 + gain * (mc[0] - m0)
+        cc[1] = c1 + gain * (mc[1] - m1)
+        cc[2] = c2 + gain * (mc[2] - m2)
         return res
 
     def _toe_off(
@@ -239,20 +313,23 @@ class WalkingController:
         contact = self.contacts.update(s)
         ctx = self.machine.ctx
         cmd = self.machine.update(t, contact)
-        for side in ctx.reset_offset:  # a phase folded the foot's offset into the plan
-            self.descent.touchdown(side, float(cmd.cog_pos[2]))
-        ctx.reset_offset.clear()
-        est = self._estimate(s, cmd, contact)
+        if ctx.reset_offset:
+            for side in ctx.reset_offset:  # a phase folded the foot's offset into the plan
+                self.descent.touchdown(side, float(cmd.cog_pos[2]))
+            ctx.reset_offset.clear()
+        est = self._estimate_parts(s, cmd, contact)
         meas = {
-            "l": FootMeasurement(est.fz_left, est.cop_left),
-            "r": FootMeasurement(est.fz_right, est.cop_right),
+            "l": _measurement(est.fz_left, est.cop_left),
+            "r": _measurement(est.fz_right, est.cop_right),
         }
         force = {"l": cmd.force_left, "r": cmd.force_right}
         load_left = cmd.load_left
-        if cmd.lower_swing and cmd.swing is not None:
+        sw = cmd.swing
+        lower = cmd.lower_swing and sw is not None
+        if lower:
             # glide: the swing foot is lowered by the force control (SwingDescent); the
             # stabilizer treats the stance foot as the only support
-            sw = cmd.swing
+            assert sw is not None
             share = load_left if sw == "l" else 1.0 - load_left
             ctx.swing_offset[sw] = self.descent.lower(
                 sw, share * self.stabilizer.weight, meas[sw].fz
@@ -260,6 +337,7 @@ class WalkingController:
             force[sw] = False
             load_left = 0.0 if sw == "l" else 1.0
         gyro = s.imu_gyro
+        fl, fr = cmd.foot_left, cmd.foot_right
         offsets = self.stabilizer.update(
             roll=math.radians(est.roll_deg),
             pitch=math.radians(est.pitch_deg),
@@ -269,12 +347,13 @@ class WalkingController:
             load_left=load_left,
             contact=contact,
             force_controlled=force,
-            feet_xy={"l": cmd.foot_left[:2], "r": cmd.foot_right[:2]},
+            feet_xy={"l": fl[:2], "r": fr[:2]},
             meas=meas,
         )
-        if cmd.lower_swing and cmd.swing is not None:
-            lowered = self.descent.foot_offset(cmd.swing)
-            if cmd.swing == "l":
+        if lower:
+            assert sw is not None
+            lowered = self.descent.foot_offset(sw)
+            if sw == "l":
                 offsets = replace(offsets, dz_left=offsets.dz_left + lowered)
             else:
                 offsets = replace(offsets, dz_right=offsets.dz_right + lowered)
@@ -284,35 +363,53 @@ class WalkingController:
             cog[2] += body_dz
             cmd = replace(cmd, cog_pos=cog)
         res = self._ik(cmd, offsets)
-        if res.limited:
+        q = res.q
+        limited = res.limited
+        if limited:
             self.joint_limit = True
             self.limited_joints.update(res.limited_joints)
-        np.minimum(self.q_min, res.q, out=self.q_min)
-        np.maximum(self.q_max, res.q, out=self.q_max)
-        self.estimate = est
-        self.telemetry = Telemetry(
-            t=t,
-            phase=cmd.phase,
-            step=cmd.step,
-            zmp_ref=cmd.zmp,
-            zmp=est.zmp,
-            cog_ref=self.model_com(cmd),
-            cog=est.com,
-            pitch_deg=est.pitch_deg,
-            roll_deg=est.roll_deg,
-            contact_left=contact["l"],
-            contact_right=contact["r"],
-            fz_left=est.fz_left,
-            fz_right=est.fz_right,
-            joint_limit=res.limited,
-        )
-        q = res.q
-        if self._q_prev is not None:
+        np.minimum(self.q_min, q, out=self.q_min)
+        np.maximum(self.q_max, q, out=self.q_max)
+        self._parts = est
+        self._estimate_rec = None
+        mc = self._model_com_of
+        cog_ref = np.array(mc[1] if mc is not None and mc[0] is cmd else self._model_com(cmd))
+        tel = _new(Telemetry)
+        (
+            set_t, set_phase, set_step, set_zmp_ref, set_zmp, set_cog_ref, set_cog,
+            set_pitch, set_roll, set_cl, set_cr, set_fzl, set_fzr, set_jl,
+        ) = _TEL_SET  # fmt: skip
+        set_t(tel, t)
+        set_phase(tel, cmd.phase)
+        set_step(tel, cmd.step)
+        set_zmp_ref(tel, cmd.zmp)
+        set_zmp(tel, est.zmp)
+        set_cog_ref(tel, cog_ref)
+        set_cog(tel, est.com)
+        set_pitch(tel, est.pitch_deg)
+        set_roll(tel, est.roll_deg)
+        set_cl(tel, contact["l"])
+        set_cr(tel, contact["r"])
+        set_fzl(tel, est.fz_left)
+        set_fzr(tel, est.fz_right)
+        set_jl(tel, limited)
+        self.telemetry = tel
+        qd = self._qd
+        q_prev = self._q_prev
+        if q_prev is not None:
             # velocity feedforward of the servos: the command's derivative, low-passed so the
             # force control's small corrections are not amplified by the damping gain
-            self._qd += VELOCITY_FILTER * ((q - self._q_prev) / self.dt - self._qd)
+            # (in place, the same operations as qd += VF * ((q - q_prev) / dt - qd))
+            d = q - q_prev
+            d /= self.dt
+            d -= qd
+            d *= VELOCITY_FILTER
+            qd += d
         self._q_prev = q
-        return CommandRecord(q_des=q, qd_des=self._qd.copy())
+        out = _new(CommandRecord)
+        _set_q_des(out, q)
+        _set_qd_des(out, qd.copy())
+        return out
 
     def _cop_refs(self, t: float, cmd: Command) -> dict[str, FloatArray]:
         """Each foot's reference CoP: the ZMP, or in double support its end of the ramp."""
@@ -320,14 +417,19 @@ class WalkingController:
             return {"l": cmd.zmp, "r": cmd.zmp}
         seg = self.pattern.timeline.segment_at(t)
         a, b = seg.zmp0, seg.zmp1
+        a0, a1 = a.tolist()
+        b0, b1 = b.tolist()
         out: dict[str, FloatArray] = {}
         for side, foot in (("l", cmd.foot_left), ("r", cmd.foot_right)):
-            da = (a[0] - foot[0]) ** 2 + (a[1] - foot[1]) ** 2
-            db = (b[0] - foot[0]) ** 2 + (b[1] - foot[1]) ** 2
+            f0, f1, _ = foot.tolist()
+            da = (a0 - f0) ** 2 + (a1 - f1) ** 2
+            db = (b0 - f0) ** 2 + (b1 - f1) ** 2
             out[side] = a if da <= db else b
         return out
 
-    def _estimate(self, s: SensorRecord, cmd: Command, contact: dict[str, bool]) -> Estimate:
+    def _estimate_parts(
+        self, s: SensorRecord, cmd: Command, contact: dict[str, bool]
+    ) -> EstimateParts:
         """State estimate anchored at the supporting feet.
 
         The feet under force control that are sensed on the ground anchor the base (a
@@ -343,10 +445,17 @@ class WalkingController:
             stance = "r"
         else:
             stance = "r" if cmd.swing == "l" else "l" if cmd.swing == "r" else "both"
-        self.anchor["l"] = cmd.foot_left + self.ankle
-        self.anchor["r"] = cmd.foot_right + self.ankle
-        ground = float(cmd.foot_left[2] if stance == "l" else cmd.foot_right[2])
+        k0, k1, k2 = self.ankle.tolist()
+        l0, l1, l2 = cmd.foot_left.tolist()
+        r0, r1, r2 = cmd.foot_right.tolist()
+        anchor = self.anchor
+        anchor["l"] = (l0 + k0, l1 + k1, l2 + k2)
+        anchor["r"] = (r0 + k0, r1 + k1, r2 + k2)
+        ground = l2 if stance == "l" else r2
         if stance == "both":
-            ground = 0.5 * float(cmd.foot_left[2] + cmd.foot_right[2])
-        return self.estimator.update(s, stance, self.anchor, ground_z=ground)
+            ground = 0.5 * (l2 + r2)
+        return self.estimator.update_parts(s, stance, anchor, ground_z=ground)
 
+    def _estimate(self, s: SensorRecord, cmd: Command, contact: dict[str, bool]) -> Estimate:
+        """:meth:`_estimate_parts` as the :class:`Estimate` record."""
+        return self._estimate_parts(s, cmd, contact).record()

@@ -22,14 +22,14 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, NamedTuple
 
 import mujoco
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from eventwalk.control.ik import feet_scalar
-from eventwalk.control.kinematics import quat_to_rows
+from eventwalk.control.kinematics import Rows9, quat_to_rows
 from eventwalk.records import SensorRecord, Wrench
 from eventwalk.robot.params import N_JOINTS, RobotParams
 
@@ -40,6 +40,7 @@ __all__ = [
     "GRAVITY",
     "MIN_FOOT_FORCE",
     "Estimate",
+    "EstimateParts",
     "StateEstimator",
     "compensate_foot_mass",
     "foot_cop",
@@ -58,6 +59,17 @@ _W = tuple[float, float, float, float, float]
 """A wrench in the world frame as ``(f_x, f_y, f_z, tau_x, tau_y)`` (tau_z is not needed)."""
 
 
+_F64 = np.dtype(np.float64)
+
+
+def _floats(a: ArrayLike) -> list[float]:
+    """``a`` as a list of Python floats (fast path for a float64 array)."""
+    if type(a) is np.ndarray and a.dtype is _F64:
+        out: list[float] = a.tolist()
+        return out
+    return list(np.asarray(a, dtype=float).tolist())
+
+
 def _world(rot: ArrayLike, wrench: Wrench) -> _W:
     """The sensor-frame wrench rotated into the world."""
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = np.asarray(rot, dtype=float).tolist()
@@ -66,8 +78,8 @@ def _world(rot: ArrayLike, wrench: Wrench) -> _W:
 
 def _rotate(r: tuple[float, ...], wrench: Wrench) -> _W:
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = r
-    fx, fy, fz = np.asarray(wrench.force, dtype=float).tolist()
-    tx, ty, tz = np.asarray(wrench.torque, dtype=float).tolist()
+    fx, fy, fz = _floats(wrench.force)
+    tx, ty, tz = _floats(wrench.torque)
     return (
         r00 * fx + r01 * fy + r02 * fz,
         r10 * fx + r11 * fy + r12 * fz,
@@ -85,7 +97,11 @@ def _cop_w(ps: Vec3, w: _W, ground_z: float) -> tuple[float, float]:
 
 
 def _vec3(p: ArrayLike) -> Vec3:
-    x, y, z = np.asarray(p, dtype=float).tolist()
+    if type(p) is tuple and len(p) == 3:
+        x, y, z = p
+        if type(x) is float and type(y) is float and type(z) is float:
+            return (x, y, z)
+    x, y, z = _floats(p)
     return (x, y, z)
 
 
@@ -232,6 +248,75 @@ class Estimate:
     stance: str
 
 
+class EstimateParts(NamedTuple):
+    """An :class:`Estimate`'s quantities as computed (poses as float tuples, rotations
+    row-major 9-tuples; ZMP, CoPs and CoM already arrays): the controller's per-cycle
+    result, from which :meth:`record` builds the record only when it is asked for."""
+
+    t: float
+    base_pos: Vec3
+    base_rot: Rows9
+    base_quat: tuple[float, float, float, float]
+    ankle_left: Vec3
+    ankle_right: Vec3
+    foot_rot_left: Rows9
+    foot_rot_right: Rows9
+    ft_left: Vec3
+    ft_right: Vec3
+    zmp: FloatArray
+    cop_left: FloatArray
+    cop_right: FloatArray
+    fz_left: float
+    fz_right: float
+    fz_total: float
+    ground_z: float
+    com: FloatArray
+    roll_deg: float
+    pitch_deg: float
+    stance: str
+
+    def record(self) -> Estimate:
+        """The :class:`Estimate` (sharing the ZMP, CoP and CoM arrays)."""
+        est = _new(Estimate)
+        _set_t(est, self.t)
+        _set_base_pos(est, np.array(self.base_pos))
+        _set_base_rot(est, np.array(self.base_rot).reshape(3, 3))
+        _set_base_quat(est, np.array(self.base_quat))
+        _set_ankle_left(est, np.array(self.ankle_left))
+        _set_ankle_right(est, np.array(self.ankle_right))
+        _set_foot_rot_left(est, np.array(self.foot_rot_left).reshape(3, 3))
+        _set_foot_rot_right(est, np.array(self.foot_rot_right).reshape(3, 3))
+        _set_ft_left(est, np.array(self.ft_left))
+        _set_ft_right(est, np.array(self.ft_right))
+        _set_zmp(est, self.zmp)
+        _set_cop_left(est, self.cop_left)
+        _set_cop_right(est, self.cop_right)
+        _set_fz_left(est, self.fz_left)
+        _set_fz_right(est, self.fz_right)
+        _set_fz_total(est, self.fz_total)
+        _set_ground_z(est, self.ground_z)
+        _set_com(est, self.com)
+        _set_roll_deg(est, self.roll_deg)
+        _set_pitch_deg(est, self.pitch_deg)
+        _set_stance(est, self.stance)
+        return est
+
+
+_new = object.__new__
+_ESTIMATE_SET = tuple(getattr(Estimate, f).__set__ for f in Estimate.__slots__)
+(
+    _set_t, _set_base_pos, _set_base_rot, _set_base_quat, _set_ankle_left, _set_ankle_right,
+    _set_foot_rot_left, _set_foot_rot_right, _set_ft_left, _set_ft_right, _set_zmp,
+    _set_cop_left, _set_cop_right, _set_fz_left, _set_fz_right, _set_fz_total, _set_ground_z,
+    _set_com, _set_roll_deg, _set_pitch_deg, _set_stance,
+) = _ESTIMATE_SET  # fmt: skip
+assert Estimate.__slots__ == (
+    "t", "base_pos", "base_rot", "base_quat", "ankle_left", "ankle_right", "foot_rot_left",
+    "foot_rot_right", "ft_left", "ft_right", "zmp", "cop_left", "cop_right", "fz_left",
+    "fz_right", "fz_total", "ground_z", "com", "roll_deg", "pitch_deg", "stance",
+)  # fmt: skip
+
+
 class StateEstimator:
     """Kinematic state estimation anchored at the stance foot.
 
@@ -274,27 +359,58 @@ class StateEstimator:
             ids = tuple(b for b in range(model.nbody) if _in_subtree(model, b, foot))
             masses = tuple(float(self._mass[b]) for b in ids)
             self._below[side] = (ids, masses, sum(masses))
+        # per side: the subtree's rows in ``xipos[rows_below]`` (one slice over both feet),
+        # their masses, the subtree's mass and weight (constant)
+        all_ids = [b for side in ("l", "r") for b in self._below[side][0]]
+        lo = min(all_ids, default=0)
+        self._rows_below = slice(lo, max(all_ids, default=-1) + 1)
+        self._below_fast: dict[str, tuple[tuple[int, ...], tuple[float, ...], float, float]] = {}
+        for side in ("l", "r"):
+            ids, masses, m = self._below[side]
+            self._below_fast[side] = (tuple(b - lo for b in ids), masses, m, m * self._gravity)
+        # views of the private MjData (fixed buffers)
+        self._qpos = self.data.qpos
+        self._xipos = self.data.xipos
 
     def com(self, q: ArrayLike, base_pos: ArrayLike, base_quat: ArrayLike) -> FloatArray:
         """Whole-body CoM for joint angles ``q`` and the ``upper_body`` pose."""
         self._kinematics(q, base_pos, base_quat)
-        return np.asarray(self._mass @ self.data.xipos / self._total_mass)
+        c: FloatArray = self._mass.dot(self._xipos)  # (.dot: the product of @, faster)
+        c /= self._total_mass
+        return c
+
+    def com_scalar(self, q: ArrayLike, base_pos: ArrayLike, base_quat: ArrayLike) -> Vec3:
+        """:meth:`com` as three floats."""
+        self._kinematics(q, base_pos, base_quat)
+        x, y, z = self._mass.dot(self._xipos).tolist()
+        m = self._total_mass
+        return (x / m, y / m, z / m)
 
     def _kinematics(self, q: ArrayLike, base_pos: ArrayLike, base_quat: ArrayLike) -> None:
-        d = self.data
-        d.qpos[0:3] = base_pos
-        d.qpos[3:7] = base_quat
-        d.qpos[7:] = q
-        mujoco.mj_kinematics(self.model, d)
+        qpos = self._qpos
+        if type(base_pos) is tuple and type(base_quat) is tuple:
+            qpos[0:7] = base_pos + base_quat
+        else:
+            qpos[0:3] = base_pos
+            qpos[3:7] = base_quat
+        qpos[7:] = q
+        mujoco.mj_kinematics(self.model, self.data)
 
-    def _compensated(self, side: str, w: _W, ps: Vec3, xipos: list[list[float]]) -> _W:
-        """Remove the static weight of the foot subtree (see :func:`compensate_foot_mass`)."""
-        ids, masses, m = self._below[side]
+    @staticmethod
+    def _compensated(
+        below: tuple[tuple[int, ...], tuple[float, ...], float, float],
+        w: _W,
+        ps: Vec3,
+        xi: list[list[float]],
+    ) -> _W:
+        """Remove the static weight of a foot subtree (see :func:`compensate_foot_mass`);
+        ``below``: its ``_below_fast`` entry, ``xi``: the rows ``xipos[_rows_below]``."""
+        rows, masses, m, g = below
         cx = cy = 0.0
-        for b, mb in zip(ids, masses, strict=True):
-            cx += mb * xipos[b][0]
-            cy += mb * xipos[b][1]
-        g = m * self._gravity
+        for r, mb in zip(rows, masses, strict=True):
+            x, y, _ = xi[r]
+            cx += mb * x
+            cy += mb * y
         rx, ry = cx / m - ps[0], cy / m - ps[1]
         return (w[0], w[1], w[2] + g, w[3] + ry * g, w[4] - rx * g)
 
@@ -315,14 +431,28 @@ class StateEstimator:
             ground_z: the plane of the ZMP; default the stance anchors' mean height less
                 ``ankle_height`` (the sole bottom of a flat stance foot).
         """
+        return self.update_parts(sensors, stance, stance_anchor, ground_z).record()
+
+    def update_parts(
+        self,
+        sensors: SensorRecord,
+        stance: Stance | str,
+        stance_anchor: Mapping[str, ArrayLike],
+        ground_z: float | None = None,
+    ) -> EstimateParts:
+        """:meth:`update` without building the :class:`Estimate` (the 1 kHz loop's path):
+        the same quantities, poses as float tuples (:meth:`EstimateParts.record` gives the
+        record)."""
         p = self.params
-        qw, qx, qy, qz = np.asarray(sensors.imu_quat, dtype=float).tolist()
+        qw, qx, qy, qz = _floats(sensors.imu_quat)
         n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
         if not n > 1e-9:
             raise ValueError(f"invalid IMU quaternion {sensors.imu_quat!r}")
         quat = (qw / n, qx / n, qy / n, qz / n)
         rot = quat_to_rows(*quat)
-        q = np.asarray(sensors.q, dtype=float)
+        q = sensors.q
+        if type(q) is not np.ndarray or q.dtype is not _F64:
+            q = np.asarray(q, dtype=float)
         ql = q.tolist()
         if len(ql) != N_JOINTS:
             raise ValueError(f"sensors.q has {len(ql)} entries, expected {N_JOINTS}")
@@ -353,39 +483,26 @@ class StateEstimator:
         ft_r = (ankle_r[0] - h * rr[2], ankle_r[1] - h * rr[5], ankle_r[2] - h * rr[8])
 
         self._kinematics(q, base, quat)
-        xipos = self.data.xipos
-        com = self._mass @ xipos / self._total_mass
+        xipos = self._xipos
+        cx, cy, cz = self._mass.dot(xipos).tolist()  # (.dot: the product of @, faster)
+        mt = self._total_mass
+        com = np.array((cx / mt, cy / mt, cz / mt))
         w_l = _rotate(rl, sensors.ft_left)
         w_r = _rotate(rr, sensors.ft_right)
         if self.compensate:
-            xi = xipos.tolist()
-            w_l = self._compensated("l", w_l, ft_l, xi)
-            w_r = self._compensated("r", w_r, ft_r, xi)
+            xi = xipos[self._rows_below].tolist()
+            fast = self._below_fast
+            w_l = self._compensated(fast["l"], w_l, ft_l, xi)
+            w_r = self._compensated(fast["r"], w_r, ft_r, xi)
         zmp, cop_l, cop_r, fz = _zmp(ft_l, w_l, ft_r, w_r, gz, self.min_force)
         r20, r21, r22 = rot[6], rot[7], rot[8]
-        return Estimate(
-            t=float(sensors.t),
-            base_pos=np.array(base),
-            base_rot=np.array(rot).reshape(3, 3),
-            base_quat=np.array(quat),
-            ankle_left=np.array(ankle_l),
-            ankle_right=np.array(ankle_r),
-            foot_rot_left=np.array(rl).reshape(3, 3),
-            foot_rot_right=np.array(rr).reshape(3, 3),
-            ft_left=np.array(ft_l),
-            ft_right=np.array(ft_r),
-            zmp=np.array(zmp),
-            cop_left=np.array(cop_l),
-            cop_right=np.array(cop_r),
-            fz_left=w_l[2],
-            fz_right=w_r[2],
-            fz_total=fz,
-            ground_z=gz,
-            com=com,
-            roll_deg=math.degrees(math.atan2(r21, r22)),
-            pitch_deg=math.degrees(math.atan2(-r20, math.hypot(r21, r22))),
-            stance=stance,
-        )
+        return EstimateParts(
+            float(sensors.t), base, rot, quat, ankle_l, ankle_r, rl, rr, ft_l, ft_r,
+            np.array(zmp), np.array(cop_l), np.array(cop_r), w_l[2], w_r[2], fz, gz, com,
+            math.degrees(math.atan2(r21, r22)),
+            math.degrees(math.atan2(-r20, math.hypot(r21, r22))),
+            stance,
+        )  # fmt: skip
 
 
 def _in_subtree(model: mujoco.MjModel, body: int, root: int) -> bool:

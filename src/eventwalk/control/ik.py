@@ -24,8 +24,14 @@ continuous. Everything is scalar ``math``: about 9 us for both legs in CPython
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from math import acos as _acos
+from math import atan2 as _atan2
+from math import cos as _cos
+from math import sin as _sin
+from math import sqrt as _sqrt
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -46,6 +52,7 @@ __all__ = [
     "forward_feet",
     "leg_frames",
     "solve",
+    "solve_scalar",
 ]
 
 RELAXED_ARM_POSE: dict[str, float] = {
@@ -60,6 +67,12 @@ RELAXED_ARM_POSE: dict[str, float] = {
 
 _I_HIP_YAW = {"l": JOINT_NAMES.index("l_hip_yaw"), "r": JOINT_NAMES.index("r_hip_yaw")}
 _I_TOE = {"l": JOINT_NAMES.index("l_toe"), "r": JOINT_NAMES.index("r_toe")}
+_LEGS = (
+    slice(_I_HIP_YAW["l"], _I_HIP_YAW["r"] + 7)
+    if _I_HIP_YAW["r"] == _I_HIP_YAW["l"] + 7
+    else slice(0, N_JOINTS)
+)
+"""Both legs' joints (contiguous: left hip yaw .. right toe), for the range test."""
 _LEG_IDX = frozenset(JOINT_NAMES.index(f"{s}_{j}") for s in "lr" for j in LEG_JOINTS)
 _UPPER_IDX = tuple(i for i in range(N_JOINTS) if i not in _LEG_IDX)
 _NAME_IDX = {n: i for i, n in enumerate(JOINT_NAMES)}
@@ -101,6 +114,8 @@ class _Geom:
         "cos_knee_lo",
         "cos_knee_hi",
         "default_q",
+        "lo_legs",
+        "hi_legs",
     )
 
     def __init__(self, params: RobotParams) -> None:
@@ -125,6 +140,8 @@ class _Geom:
         for i in _UPPER_IDX:  # 0 may lie outside a software range: clip the default
             q[i] = min(max(q[i], self.lo[i]), self.hi[i])
         self.default_q = q
+        self.lo_legs = self.lo[_LEGS]
+        self.hi_legs = self.hi[_LEGS]
 
 
 _CACHE: dict[int, _Geom] = {}
@@ -197,7 +214,19 @@ def _np_mat(m: Mat) -> FloatArray:
 
 def _pelvis(g: _Geom, pb: Vec, rb: Mat, q_pyaw: float, q_proll: float) -> tuple[Mat, Vec, Vec]:
     """Pelvis rotation and the world positions of the left and right hip points."""
-    rp = _mul_rx(_mul_rz(rb, q_pyaw), q_proll)
+    # rp = rb Rz(pelvis_yaw) Rx(pelvis_roll), inlined (the arithmetic of _mul_rz, _mul_rx)
+    m0, m1, m2, m3, m4, m5, m6, m7, m8 = rb
+    c, s = _cos(q_pyaw), _sin(q_pyaw)
+    m0, m1, m3, m4, m6, m7 = (
+        m0 * c + m1 * s, m1 * c - m0 * s, m3 * c + m4 * s, m4 * c - m3 * s,
+        m6 * c + m7 * s, m7 * c - m6 * s,
+    )  # fmt: skip
+    c, s = _cos(q_proll), _sin(q_proll)
+    rp = (
+        m0, m1 * c + m2 * s, m2 * c - m1 * s,
+        m3, m4 * c + m5 * s, m5 * c - m4 * s,
+        m6, m7 * c + m8 * s, m8 * c - m7 * s,
+    )  # fmt: skip
     hs, ph = g.half_spacing, g.pelvis_to_hip
     bx = pb[0] - ph * rp[2]
     by = pb[1] - ph * rp[5]
@@ -228,17 +257,17 @@ def _leg_ik(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec, pa: Vec, f: Ma
         kn = g.knee_hi
         reachable = ck >= g.cos_knee_hi - 1e-12
     else:
-        kn = math.acos(ck)
-    sk, ckn = math.sin(kn), math.cos(kn)
+        kn = _acos(ck)
+    sk, ckn = _sin(kn), _cos(kn)
     # |ankle_roll| < 90 deg: with the foot pitched more than 90 deg against the hip-ankle
     # line (rz < 0) the roll keeps its sign and the pitch plane's z flips (Kajita's sign(rz))
     if rz >= 0.0:
-        ar = math.atan2(ry, rz)
-        ap = -math.atan2(rx, math.sqrt(ry * ry + rz * rz))
+        ar = _atan2(ry, rz)
+        ap = -_atan2(rx, _sqrt(ry * ry + rz * rz))
     else:
-        ar = math.atan2(-ry, -rz)
-        ap = -math.atan2(rx, -math.sqrt(ry * ry + rz * rz))
-    ap -= math.atan2(l1 * sk, l2 + l1 * ckn)
+        ar = _atan2(-ry, -rz)
+        ap = -_atan2(rx, -_sqrt(ry * ry + rz * rz))
+    ap -= _atan2(l1 * sk, l2 + l1 * ckn)
     # Rz(hy) Rx(hr) Ry(hp) = Rp^T F Rx(-ar) Ry(-(ap + kn)); only 5 entries are needed
     p0, p1, p2, p3, p4, p5, p6, p7, p8 = rp
     m01 = p0 * f01 + p3 * f11 + p6 * f21
@@ -248,18 +277,18 @@ def _leg_ik(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec, pa: Vec, f: Ma
     m12 = p1 * f02 + p4 * f12 + p7 * f22
     m22 = p2 * f02 + p5 * f12 + p8 * f22
     m20 = p2 * f00 + p5 * f10 + p8 * f20
-    ca, sa = math.cos(ar), math.sin(ar)
+    ca, sa = _cos(ar), _sin(ar)
     n01 = ca * m01 - sa * m02
     n11 = ca * m11 - sa * m12
     n21 = ca * m21 - sa * m22
     u2 = m21 * sa + m22 * ca
     th = -(ap + kn)
-    ct, st = math.cos(th), math.sin(th)
+    ct, st = _cos(th), _sin(th)
     n20 = m20 * ct - u2 * st
     n22 = m20 * st + u2 * ct
-    q[i0] = math.atan2(-n01, n11)
-    q[i0 + 1] = math.atan2(n21, math.sqrt(n01 * n01 + n11 * n11))
-    q[i0 + 2] = math.atan2(-n20, n22)
+    q[i0] = _atan2(-n01, n11)
+    q[i0 + 1] = _atan2(n21, _sqrt(n01 * n01 + n11 * n11))
+    q[i0 + 2] = _atan2(-n20, n22)
     q[i0 + 3] = kn
     q[i0 + 4] = ap
     q[i0 + 5] = ar
@@ -317,43 +346,93 @@ def solve(
     ankle on the hip-ankle line at the nearest reachable distance, and clears
     ``reachable``.
     """
+    return solve_scalar(
+        params,
+        _vec(body_pos),
+        _mat(body_rot),
+        _vec(left_foot_pos),
+        _mat(left_foot_rot),
+        _vec(right_foot_pos),
+        _mat(right_foot_rot),
+        q_upper,
+        toe_left,
+        toe_right,
+    )
+
+
+_IL, _IR = _I_HIP_YAW["l"], _I_HIP_YAW["r"]
+_lt, _gt = operator.lt, operator.gt
+_ITL, _ITR = _I_TOE["l"], _I_TOE["r"]
+_new = object.__new__
+assert IKResult.__slots__ == ("q", "limited", "limited_joints", "reachable")
+_set_q, _set_limited, _set_limited_joints, _set_reachable = (
+    getattr(IKResult, f).__set__ for f in IKResult.__slots__
+)
+
+
+def solve_scalar(
+    params: RobotParams,
+    body_pos: Vec,
+    body_rot: Mat,
+    left_foot_pos: Vec,
+    left_foot_rot: Mat,
+    right_foot_pos: Vec,
+    right_foot_rot: Mat,
+    q_upper: Mapping[str, float] | Sequence[float] | FloatArray | None = None,
+    toe_left: float = 0.0,
+    toe_right: float = 0.0,
+) -> IKResult:
+    """:func:`solve` on plain floats: positions 3-tuples, rotations row-major 9-tuples."""
     g = _geom(params)
-    q = _upper(g, q_upper)
-    q[_I_TOE["l"]] = float(toe_left)
-    q[_I_TOE["r"]] = float(toe_right)
     lo, hi = g.lo, g.hi
     limited: list[int] = []
-    for i in _UPPER_IDX:
-        if q[i] < lo[i]:
-            q[i] = lo[i]
-            limited.append(i)
-        elif q[i] > hi[i]:
-            q[i] = hi[i]
-            limited.append(i)
-    rp, hip_l, hip_r = _pelvis(g, _vec(body_pos), _mat(body_rot), q[0], q[1])
-    il, ir = _I_HIP_YAW["l"], _I_HIP_YAW["r"]
-    ok_l = _leg_ik(g, q, il, rp, hip_l, _vec(left_foot_pos), _mat(left_foot_rot))
-    ok_r = _leg_ik(g, q, ir, rp, hip_r, _vec(right_foot_pos), _mat(right_foot_rot))
+    if q_upper is None:
+        q = g.default_q.copy()  # its upper-body joints are inside their ranges
+    else:
+        q = _upper(g, q_upper)
+        for i in _UPPER_IDX:
+            if q[i] < lo[i]:
+                q[i] = lo[i]
+                limited.append(i)
+            elif q[i] > hi[i]:
+                q[i] = hi[i]
+                limited.append(i)
+    q[_ITL] = float(toe_left)
+    q[_ITR] = float(toe_right)
+    rp, hip_l, hip_r = _pelvis(g, body_pos, body_rot, q[0], q[1])
+    il, ir = _IL, _IR
+    ok_l = _leg_ik(g, q, il, rp, hip_l, left_foot_pos, left_foot_rot)
+    ok_r = _leg_ik(g, q, ir, rp, hip_r, right_foot_pos, right_foot_rot)
     if not ok_l:
         limited.append(il + 3)
     if not ok_r:
         limited.append(ir + 3)
-    for i in range(il, il + 7):
-        if q[i] < lo[i]:
-            q[i] = lo[i]
-            limited.append(i)
-        elif q[i] > hi[i]:
-            q[i] = hi[i]
-            limited.append(i)
-    for i in range(ir, ir + 7):
-        if q[i] < lo[i]:
-            q[i] = lo[i]
-            limited.append(i)
-        elif q[i] > hi[i]:
-            q[i] = hi[i]
-            limited.append(i)
-    names = tuple(JOINT_NAMES[i] for i in sorted(set(limited))) if limited else ()
-    return IKResult(np.array(q), bool(limited), names, ok_l and ok_r)
+    legs = q[_LEGS]
+    if any(map(_lt, legs, g.lo_legs)) or any(map(_gt, legs, g.hi_legs)):  # else: no clip
+        for i in range(il, il + 7):
+            if q[i] < lo[i]:
+                q[i] = lo[i]
+                limited.append(i)
+            elif q[i] > hi[i]:
+                q[i] = hi[i]
+                limited.append(i)
+        for i in range(ir, ir + 7):
+            if q[i] < lo[i]:
+                q[i] = lo[i]
+                limited.append(i)
+            elif q[i] > hi[i]:
+                q[i] = hi[i]
+                limited.append(i)
+    res = _new(IKResult)
+    _set_q(res, np.array(q))
+    if limited:
+        _set_limited(res, True)
+        _set_limited_joints(res, tuple(JOINT_NAMES[i] for i in sorted(set(limited))))
+    else:
+        _set_limited(res, False)
+        _set_limited_joints(res, ())
+    _set_reachable(res, ok_l and ok_r)
+    return res
 
 
 # --- forward kinematics ---------------------------------------------------------------
@@ -377,14 +456,65 @@ def _q_list(q: ArrayLike) -> list[float]:
     return ql
 
 
+def _leg_fk_foot(
+    l1: float, l2: float, q: list[float], i0: int, rp: Mat, hip: Vec
+) -> tuple[Vec, Mat]:
+    """Ankle and foot rotation of one leg: :func:`_leg_fk` with the rotations inlined (the
+    same arithmetic, operation for operation)."""
+    cos, sin = math.cos, math.sin
+    m0, m1, m2, m3, m4, m5, m6, m7, m8 = rp
+    # thigh: rp Rz(hip_yaw) Rx(hip_roll) Ry(hip_pitch)
+    a = q[i0]
+    c, s = cos(a), sin(a)
+    m0, m1, m3, m4, m6, m7 = (
+        m0 * c + m1 * s, m1 * c - m0 * s, m3 * c + m4 * s, m4 * c - m3 * s,
+        m6 * c + m7 * s, m7 * c - m6 * s,
+    )  # fmt: skip
+    a = q[i0 + 1]
+    c, s = cos(a), sin(a)
+    m1, m2, m4, m5, m7, m8 = (
+        m1 * c + m2 * s, m2 * c - m1 * s, m4 * c + m5 * s, m5 * c - m4 * s,
+        m7 * c + m8 * s, m8 * c - m7 * s,
+    )  # fmt: skip
+    a = q[i0 + 2]
+    c, s = cos(a), sin(a)
+    m0, m2, m3, m5, m6, m8 = (
+        m0 * c - m2 * s, m0 * s + m2 * c, m3 * c - m5 * s, m3 * s + m5 * c,
+        m6 * c - m8 * s, m6 * s + m8 * c,
+    )  # fmt: skip
+    kx, ky, kz = hip[0] - l1 * m2, hip[1] - l1 * m5, hip[2] - l1 * m8
+    # shank: Ry(knee)
+    a = q[i0 + 3]
+    c, s = cos(a), sin(a)
+    m0, m2, m3, m5, m6, m8 = (
+        m0 * c - m2 * s, m0 * s + m2 * c, m3 * c - m5 * s, m3 * s + m5 * c,
+        m6 * c - m8 * s, m6 * s + m8 * c,
+    )  # fmt: skip
+    ankle = (kx - l2 * m2, ky - l2 * m5, kz - l2 * m8)
+    # foot: Ry(ankle_pitch) Rx(ankle_roll)
+    a = q[i0 + 4]
+    c, s = cos(a), sin(a)
+    m0, m2, m3, m5, m6, m8 = (
+        m0 * c - m2 * s, m0 * s + m2 * c, m3 * c - m5 * s, m3 * s + m5 * c,
+        m6 * c - m8 * s, m6 * s + m8 * c,
+    )  # fmt: skip
+    a = q[i0 + 5]
+    c, s = cos(a), sin(a)
+    return ankle, (
+        m0, m1 * c + m2 * s, m2 * c - m1 * s,
+        m3, m4 * c + m5 * s, m5 * c - m4 * s,
+        m6, m7 * c + m8 * s, m8 * c - m7 * s,
+    )  # fmt: skip
+
+
 def feet_scalar(
     params: RobotParams, q: list[float], body_pos: Vec, body_rot: Mat
 ) -> tuple[Vec, Mat, Vec, Mat]:
     """:func:`forward_feet` on plain floats: ``q`` a list of 24, rotations row-major 9-tuples."""
     g = _geom(params)
     rp, hip_l, hip_r = _pelvis(g, body_pos, body_rot, q[0], q[1])
-    *_, al, fl = _leg_fk(g, q, _I_HIP_YAW["l"], rp, hip_l)
-    *_, ar, fr = _leg_fk(g, q, _I_HIP_YAW["r"], rp, hip_r)
+    al, fl = _leg_fk_foot(g.l1, g.l2, q, _IL, rp, hip_l)
+    ar, fr = _leg_fk_foot(g.l1, g.l2, q, _IR, rp, hip_r)
     return al, fl, ar, fr
 
 

@@ -31,6 +31,7 @@ __all__ = [
     "rot_y",
     "rot_z",
     "rpy_to_matrix",
+    "rpy_to_rows",
 ]
 
 
@@ -52,18 +53,22 @@ def rot_z(a: float) -> FloatArray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def rpy_to_matrix(roll: float, pitch: float, yaw: float) -> FloatArray:
-    """``rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)``."""
+def rpy_to_rows(roll: float, pitch: float, yaw: float) -> Rows9:
+    """``rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)`` as 9 floats, row-major: the scalar core of
+    :func:`rpy_to_matrix`."""
     cr, sr = math.cos(roll), math.sin(roll)
     cp, sp = math.cos(pitch), math.sin(pitch)
     cy, sy = math.cos(yaw), math.sin(yaw)
-    return np.array(
-        [
-            [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
-            [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
-            [-sp, cp * sr, cp * cr],
-        ]
-    )
+    return (
+        cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
+        sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
+        -sp, cp * sr, cp * cr,
+    )  # fmt: skip
+
+
+def rpy_to_matrix(roll: float, pitch: float, yaw: float) -> FloatArray:
+    """``rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)``."""
+    return np.array(rpy_to_rows(roll, pitch, yaw)).reshape(3, 3)
 
 
 def matrix_to_rpy(rot: ArrayLike) -> tuple[float, float, float]:

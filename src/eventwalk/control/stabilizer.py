@@ -23,6 +23,12 @@ The ideal pattern is modified in three steps every control cycle:
 
        d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau
 
+   with separate gains about x (roll, ``torque_gain_roll``) and y (pitch, ``torque_gain``).
+   Each foot's reference CoP is first clipped into its sole less a margin
+   (``cop_back``/``cop_front``/``cop_side``): in the first and the last double support one
+   end of the ZMP ramp lies between the feet, and a CoP the sole cannot produce would only
+   wind the admittance up against the sole's edge (both feet rolled the same way, the upper
+   body tilted by up to a degree).
    ``T`` here is the moment the ground exerts on the foot about its ground point: a foot
    pushed harder on its heel than desired yields heel-up (positive pitch), which is how a
    compliant foot behaves, and moves the centre of pressure towards the desired one. (The
@@ -32,7 +38,11 @@ The ideal pattern is modified in three steps every control cycle:
        d(dz)/dt = K_F (dF_des - dF_meas) - dz / tau,   dF = F_left - F_right
 
    and the feet are moved by ``-dz/2`` (left) and ``+dz/2`` (right): a left foot that
-   carries less than its share is lowered. A swing foot is position controlled: its
+   carries less than its share is lowered. The law's speed is limited
+   (``max_foot_dz_rate``); and since the desired load of the foot that takes it over ramps
+   up from zero, a foot whose share rises while it carries less than ``touchdown_force``
+   (it touched down a millimetre short of the ground) is lowered at least at
+   ``touchdown_speed``. A swing foot is position controlled: its
    offsets return to zero with ``tau``. Its planned load is zero, so when it touches the
    ground before the planned end of the swing (flat ground, the robot a millimetre lower
    than planned) a vertical law lifts it by ``d(dz_s)/dt = K_S F_s - dz_s / tau``
@@ -41,6 +51,7 @@ The ideal pattern is modified in three steps every control cycle:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -65,6 +76,25 @@ class FootOffsets:
     dz_right: float
 
 
+assert FootOffsets.__slots__ == ("rot_left", "rot_right", "dz_left", "dz_right")
+_new = object.__new__
+_set_rot_left, _set_rot_right, _set_dz_left, _set_dz_right = (
+    getattr(FootOffsets, f).__set__ for f in FootOffsets.__slots__
+)
+
+
+def _foot_offsets(
+    rot_left: FloatArray, rot_right: FloatArray, dz_left: float, dz_right: float
+) -> FootOffsets:
+    """``FootOffsets(...)`` built field by field (the same record, faster at 1 kHz)."""
+    out = _new(FootOffsets)
+    _set_rot_left(out, rot_left)
+    _set_rot_right(out, rot_right)
+    _set_dz_left(out, dz_left)
+    _set_dz_right(out, dz_right)
+    return out
+
+
 @dataclass(frozen=True, slots=True)
 class FootMeasurement:
     """Measured normal force [N] and centre of pressure (world x, y) of one foot.
@@ -80,11 +110,16 @@ def inclination_moment(
     roll: float, pitch: float, roll_rate: float, pitch_rate: float, cfg: ControlConfig
 ) -> FloatArray:
     """The correcting moment ``dT = (dT_x, dT_y)`` of the inclination control [N m]."""
-    return np.array(
-        [
-            -cfg.incl_kp * roll - cfg.incl_kd * roll_rate,
-            -cfg.incl_kp * pitch - cfg.incl_kd * pitch_rate,
-        ]
+    return np.array(_inclination_moment(roll, pitch, roll_rate, pitch_rate, cfg))
+
+
+def _inclination_moment(
+    roll: float, pitch: float, roll_rate: float, pitch_rate: float, cfg: ControlConfig
+) -> tuple[float, float]:
+    """:func:`inclination_moment` as two floats (the 1 kHz path; scalar arithmetic)."""
+    return (
+        -cfg.incl_kp * roll - cfg.incl_kd * roll_rate,
+        -cfg.incl_kp * pitch - cfg.incl_kd * pitch_rate,
     )
 
 
@@ -96,9 +131,22 @@ def desired_foot_moment(
     ``T_i = lambda_i (dT + (p_zmp - p_i) x F)`` with ``F = (0, 0, fz)``:
     ``(p x F)_x = p_y fz`` and ``(p x F)_y = -p_x fz``.
     """
-    dx = zmp_ref[0] - foot_xy[0]
-    dy = zmp_ref[1] - foot_xy[1]
-    return share * np.array([d_moment[0] + dy * fz, d_moment[1] - dx * fz])
+    return np.array(
+        _desired_foot_moment(
+            share, float(d_moment[0]), float(d_moment[1]), float(zmp_ref[0]),
+            float(zmp_ref[1]), float(foot_xy[0]), float(foot_xy[1]), fz,
+        )
+    )  # fmt: skip
+
+
+def _desired_foot_moment(
+    share: float, dm_x: float, dm_y: float, ref_x: float, ref_y: float, foot_x: float,
+    foot_y: float, fz: float,
+) -> tuple[float, float]:
+    """:func:`desired_foot_moment` on floats (the 1 kHz path; the same arithmetic)."""
+    dx = ref_x - foot_x
+    dy = ref_y - foot_y
+    return share * (dm_x + dy * fz), share * (dm_y - dx * fz)
 
 
 def clip_cop(cop: FloatArray, foot_xy: FloatArray, cfg: ControlConfig) -> FloatArray:
@@ -108,18 +156,43 @@ def clip_cop(cop: FloatArray, foot_xy: FloatArray, cfg: ControlConfig) -> FloatA
     so one foot's end of the ramp is outside it: the admittance would wind up against the
     sole's edge and tilt the robot.
     """
-    dx = min(max(float(cop[0] - foot_xy[0]), -cfg.cop_back), cfg.cop_front)
-    dy = min(max(float(cop[1] - foot_xy[1]), -cfg.cop_side), cfg.cop_side)
-    return np.array([foot_xy[0] + dx, foot_xy[1] + dy])
+    return np.array(
+        _clip_cop(float(cop[0]), float(cop[1]), float(foot_xy[0]), float(foot_xy[1]), cfg)
+    )
+
+
+def _clip_cop(
+    cop_x: float, cop_y: float, foot_x: float, foot_y: float, cfg: ControlConfig
+) -> tuple[float, float]:
+    """:func:`clip_cop` on floats (the 1 kHz path; the same arithmetic)."""
+    dx = min(max(cop_x - foot_x, -cfg.cop_back), cfg.cop_front)
+    dy = min(max(cop_y - foot_y, -cfg.cop_side), cfg.cop_side)
+    return foot_x + dx, foot_y + dy
 
 
 def measured_foot_moment(meas: FootMeasurement, foot_xy: FloatArray) -> FloatArray:
     """Measured ground moment ``(T_x, T_y)`` on a foot about its ground point, from its CoP."""
-    if meas.fz <= 0.0 or not np.all(np.isfinite(meas.cop)):
-        return np.zeros(2)
+    cop = np.asarray(meas.cop, dtype=float)
     return np.array(
-        [(meas.cop[1] - foot_xy[1]) * meas.fz, -(meas.cop[0] - foot_xy[0]) * meas.fz]
+        _measured_foot_moment(
+            meas.fz, float(cop[0]), float(cop[1]), float(foot_xy[0]), float(foot_xy[1])
+        )
     )
+
+
+def _measured_foot_moment(
+    fz: float, cop_x: float, cop_y: float, foot_x: float, foot_y: float
+) -> tuple[float, float]:
+    """:func:`measured_foot_moment` on floats (the 1 kHz path; the same arithmetic)."""
+    if fz <= 0.0 or not (math.isfinite(cop_x) and math.isfinite(cop_y)):
+        return 0.0, 0.0
+    return (cop_y - foot_y) * fz, -(cop_x - foot_x) * fz
+
+
+def _xy(a: FloatArray) -> tuple[float, float]:
+    """The first two entries of a small array as floats."""
+    v = a.tolist() if type(a) is np.ndarray else list(a)
+    return float(v[0]), float(v[1])
 
 
 class Stabilizer:
@@ -133,10 +206,12 @@ class Stabilizer:
         self.dz = 0.0
         self.dz_swing = {"l": 0.0, "r": 0.0}
         self.last_d_moment = np.zeros(2)
+        self.last_share = {"l": 0.5, "r": 0.5}
 
     def reset(self) -> None:
         self.rot = {"l": np.zeros(2), "r": np.zeros(2)}
         self.dz = 0.0
+        self.last_share = {"l": 0.5, "r": 0.5}
 
     def update(
         self,
@@ -170,22 +245,33 @@ class Stabilizer:
         """
         cfg = self.cfg
         dt = self.dt
-        d_moment = inclination_moment(roll, pitch, roll_rate, pitch_rate, cfg)
-        self.last_d_moment = d_moment
+        # scalar arithmetic (1 kHz), operation for operation that of the array functions
+        dm_x, dm_y = _inclination_moment(roll, pitch, roll_rate, pitch_rate, cfg)
+        self.last_d_moment = np.array((dm_x, dm_y))
         shares = {"l": load_left, "r": 1.0 - load_left}
         lim = cfg.max_foot_rotation
-        gains = np.array([cfg.torque_gain_roll, cfg.torque_gain])
+        gain_x, gain_y = cfg.torque_gain_roll, cfg.torque_gain
+        decay = dt / cfg.torque_tau
         for side in ("l", "r"):
             rot = self.rot[side]
-            rot -= rot * (dt / cfg.torque_tau)
+            r_x, r_y = _xy(rot)
+            r_x -= r_x * decay
+            r_y -= r_y * decay
             if force_controlled[side] and contact[side]:
-                ref = clip_cop(cop_ref[side], feet_xy[side], cfg)
-                t_des = desired_foot_moment(shares[side], d_moment, ref, feet_xy[side], self.weight)
-                t_meas = measured_foot_moment(meas[side], feet_xy[side])
-                err = t_meas - t_des
+                f_x, f_y = _xy(feet_xy[side])
+                c_x, c_y = _xy(cop_ref[side])
+                ref_x, ref_y = _clip_cop(c_x, c_y, f_x, f_y, cfg)
+                des_x, des_y = _desired_foot_moment(
+                    shares[side], dm_x, dm_y, ref_x, ref_y, f_x, f_y, self.weight
+                )
+                m = meas[side]
+                c_x, c_y = _xy(m.cop)
+                meas_x, meas_y = _measured_foot_moment(m.fz, c_x, c_y, f_x, f_y)
                 # roll about x: a moment +x on the foot yields +x rotation, likewise y.
-                rot += gains * err * dt
-            np.clip(rot, -lim, lim, out=rot)
+                r_x += gain_x * (meas_x - des_x) * dt
+                r_y += gain_y * (meas_y - des_y) * dt
+            rot[0] = min(max(r_x, -lim), lim)
+            rot[1] = min(max(r_y, -lim), lim)
         # in double support the normal-force difference is controlled whether or not a foot
         # is sensed on the ground yet: an unloaded foot that should carry load is lowered
         both = force_controlled["l"] and force_controlled["r"]
@@ -198,7 +284,14 @@ class Stabilizer:
             rate = cfg.force_gain * (df_des - df_meas)
             lim = cfg.max_foot_dz_rate
             self.dz += (lim if rate > lim else -lim if rate < -lim else rate) * dt
-        self.dz = float(np.clip(self.dz, -cfg.max_foot_dz, cfg.max_foot_dz))
+            # touchdown: a foot taking the load (its share rising) that has not found the
+            # ground yet is lowered at least at touchdown_speed; the law above starts slowly
+            # because the desired load ramps up from zero (+dz lowers the left foot)
+            for side, sign in (("l", 1.0), ("r", -1.0)):
+                if shares[side] > self.last_share[side] and meas[side].fz < cfg.touchdown_force:
+                    self.dz += sign * cfg.touchdown_speed * dt
+        self.last_share = shares
+        self.dz = float(min(max(self.dz, -cfg.max_foot_dz), cfg.max_foot_dz))
         # a position-controlled swing foot that touches the ground early carries no load in
         # the plan (share 0): its height yields to the sensed force until the DSP begins
         # in double support the lift is released (within ``swing_release`` s) and the
@@ -208,10 +301,10 @@ class Stabilizer:
             z = self.dz_swing[side] * (1.0 - release)
             if not force_controlled[side] and contact[side]:
                 z += cfg.swing_force_gain * max(meas[side].fz, 0.0) * dt  # lift
-            self.dz_swing[side] = float(np.clip(z, -cfg.max_foot_dz, cfg.max_foot_dz))
-        return FootOffsets(
-            rot_left=self.rot["l"].copy(),
-            rot_right=self.rot["r"].copy(),
-            dz_left=-0.5 * self.dz + self.dz_swing["l"],
-            dz_right=0.5 * self.dz + self.dz_swing["r"],
+            self.dz_swing[side] = float(min(max(z, -cfg.max_foot_dz), cfg.max_foot_dz))
+        return _foot_offsets(
+            self.rot["l"].copy(),
+            self.rot["r"].copy(),
+            -0.5 * self.dz + self.dz_swing["l"],
+            0.5 * self.dz + self.dz_swing["r"],
         )

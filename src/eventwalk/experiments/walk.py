@@ -205,7 +205,8 @@ def run_walk(
     sim.reset(base_pos, base_quat, q0)
     dt = cfg.sim.control_dt
     n_max = int(round(min(ctl.done_time, cfg.sim.max_time) / dt))
-    log = np.full((n_max, len(LOG_COLUMNS)), np.nan) if keep_log else None
+    rows: list[tuple[float, ...]] = []  # the log's rows (LOG_COLUMNS), one per cycle
+    ankle_h = cfg.robot.ankle_height
     recorder = None
     if video_path is not None:
         from eventwalk.sim.render import VideoRecorder
@@ -217,7 +218,7 @@ def run_walk(
     phase_code = {p: float(i) for i, p in enumerate(PHASES)}
     n = 0
     wall0 = time.perf_counter()
-    for n in range(n_max):
+    for n in range(n_max):  # noqa: B007 (n: the cycles done, after the loop)
         sensors = sim.read_sensors()
         cmd = ctl.step(sensors)
         sim.apply(cmd)
@@ -226,21 +227,23 @@ def run_walk(
         assert tel is not None
         max_pitch = max(max_pitch, abs(tel.pitch_deg))
         max_roll = max(max_roll, abs(tel.roll_deg))
-        if log is not None:
-            est = ctl.estimate
+        if keep_log:
+            est = ctl.estimate_parts
             assert est is not None
             tr = sim.truth()
-            log[n] = (
-                tel.t, phase_code[tel.phase], tel.step, tel.zmp_ref[0], tel.zmp_ref[1],
-                tel.zmp[0], tel.zmp[1], tel.cog_ref[0], tel.cog_ref[1], tel.cog_ref[2],
-                tel.cog[0], tel.cog[1], tel.cog[2], tel.pitch_deg, tel.roll_deg,
+            zr, zm = tel.zmp_ref.tolist(), tel.zmp.tolist()
+            cr, cg = tel.cog_ref.tolist(), tel.cog.tolist()
+            al, ar = est.ankle_left, est.ankle_right
+            roll, pitch, _ = tr.base_rpy.tolist()
+            com = tr.com.tolist()
+            rows.append((
+                tel.t, phase_code[tel.phase], tel.step, zr[0], zr[1], zm[0], zm[1],
+                cr[0], cr[1], cr[2], cg[0], cg[1], cg[2], tel.pitch_deg, tel.roll_deg,
                 tel.contact_left, tel.contact_right, tel.fz_left, tel.fz_right,
-                est.ankle_left[0], est.ankle_left[1], est.ankle_left[2] - cfg.robot.ankle_height,
-                est.ankle_right[0], est.ankle_right[1],
-                est.ankle_right[2] - cfg.robot.ankle_height,
-                math.degrees(tr.base_rpy[1]), math.degrees(tr.base_rpy[0]),
-                tr.com[0], tr.com[1], tr.com[2], tel.joint_limit,
-            )
+                al[0], al[1], al[2] - ankle_h, ar[0], ar[1], ar[2] - ankle_h,
+                math.degrees(pitch), math.degrees(roll), com[0], com[1], com[2],
+                tel.joint_limit,
+            ))  # fmt: skip
         if recorder is not None:
             recorder.capture(sim.data)
         if viewer is not None:
@@ -254,8 +257,11 @@ def run_walk(
     n_done = n + 1
     sim_time = n_done * dt
     fell = failure is not None
-    if log is not None:
-        log = log[:n_done]
+    log = (
+        np.array(rows, dtype=np.float64).reshape(len(rows), len(LOG_COLUMNS))
+        if keep_log
+        else None
+    )
     limited = sorted(ctl.limited_joints)
     result = WalkResult(
         mode=cfg.mode,

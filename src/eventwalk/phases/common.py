@@ -2,24 +2,31 @@
 
 from __future__ import annotations
 
-from eventwalk.phases.base import Command
+from eventwalk.phases.base import Command, new_command
 from eventwalk.planning.pattern import PatternSample
 
 
-def command_from_sample(sample: PatternSample, phase: str) -> Command:
-    """Command the ideal pattern as it is (the clock-timed DSP and SSP)."""
+def command_from_sample(
+    sample: PatternSample, phase: str, force_left: bool | None = None,
+    force_right: bool | None = None,
+) -> Command:
+    """Command the ideal pattern as it is (the clock-timed DSP and SSP).
+
+    ``force_left``/``force_right`` override the force control flags (default: the feet of
+    the sample's support).
+    """
     support = sample.support
-    return Command(
-        phase=phase,
-        step=sample.step,
-        zmp=sample.zmp,
-        cog_pos=sample.cog_pos,
-        cog_vel=sample.cog_vel,
-        cog_acc=sample.cog_acc,
-        foot_left=sample.foot_pos_left,
-        foot_right=sample.foot_pos_right,
-        load_left=sample.load_left,
-        force_left=support in ("both", "l"),
-        force_right=support in ("both", "r"),
-        swing=None if support == "both" else ("r" if support == "l" else "l"),
+    return new_command(
+        phase,
+        sample.step,
+        sample.zmp,
+        sample.cog_pos,
+        sample.cog_vel,
+        sample.cog_acc,
+        sample.foot_pos_left,
+        sample.foot_pos_right,
+        sample.load_left,
+        support in ("both", "l") if force_left is None else force_left,
+        support in ("both", "r") if force_right is None else force_right,
+        None if support == "both" else ("r" if support == "l" else "l"),
     )

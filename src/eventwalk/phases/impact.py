@@ -17,8 +17,6 @@ follows at the planned time.
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 from eventwalk.phases.base import Command, Phase, PhaseContext
 from eventwalk.phases.common import command_from_sample
 from eventwalk.planning.event_timing import shortened_ssp
@@ -40,8 +38,7 @@ class Impact(Phase):
         ctx.pattern.set_foothold(cur.step, end)
 
     def command(self, ctx: PhaseContext, sample: PatternSample) -> Command:
-        cmd = command_from_sample(sample, "impact")
-        return replace(cmd, force_left=True, force_right=True)
+        return command_from_sample(sample, "impact", force_left=True, force_right=True)
 
     def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> str | None:
         return "DSP" if sample.phase == "DSP" else None

@@ -111,8 +111,8 @@ class SplineTrajectory:
         out: FloatArray = np.einsum("mi,mik->mk", B, self.coeffs[idx])
         return out[0] if scalar else out
 
-    def state(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Position, velocity, acceleration ``(k,)`` each at one time (fast scalar path)."""
+    def state_rows(self, t: float) -> FloatArray:
+        """:meth:`state` as one ``(3, k)`` array (rows: position, velocity, acceleration)."""
         s = (t - self.t0) * self._inv_h
         n = self.n_intervals
         j = int(math.floor(s))
@@ -129,14 +129,19 @@ class SplineTrajectory:
         ih2 = ih * ih
         M = np.array(
             (
-                (w * w * w / 6.0, (3.0 * u3 - 6.0 * u2 + 4.0) / 6.0,
-                 (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) / 6.0, u3 / 6.0),
-                (-0.5 * w * w * ih, (1.5 * u2 - 2.0 * u) * ih,
-                 (-1.5 * u2 + u + 0.5) * ih, 0.5 * u2 * ih),
-                (w * ih2, (3.0 * u - 2.0) * ih2, (1.0 - 3.0 * u) * ih2, u * ih2),
+                w * w * w / 6.0, (3.0 * u3 - 6.0 * u2 + 4.0) / 6.0,
+                (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) / 6.0, u3 / 6.0,
+                -0.5 * w * w * ih, (1.5 * u2 - 2.0 * u) * ih,
+                (-1.5 * u2 + u + 0.5) * ih, 0.5 * u2 * ih,
+                w * ih2, (3.0 * u - 2.0) * ih2, (1.0 - 3.0 * u) * ih2, u * ih2,
             )
-        )  # fmt: skip
-        r = M @ self.coeffs[j : j + 4]
+        ).reshape(3, 4)  # fmt: skip
+        # ``.dot`` computes the same product as ``@`` (one BLAS call), with less overhead
+        return M.dot(self.coeffs[j : j + 4])
+
+    def state(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Position, velocity, acceleration ``(k,)`` each at one time (fast scalar path)."""
+        r = self.state_rows(t)
         return r[0], r[1], r[2]
 
 

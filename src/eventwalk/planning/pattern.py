@@ -115,6 +115,20 @@ class PatternSample:
         raise ValueError(f"side must be 'l' or 'r', got {side!r}")
 
 
+_new = object.__new__
+assert PatternSample.__slots__ == (
+    "t", "phase", "step", "zmp", "zmp_height", "cog_pos", "cog_vel", "cog_acc",
+    "foot_pos_left", "foot_vel_left", "foot_acc_left", "foot_pos_right", "foot_vel_right",
+    "foot_acc_right", "load_left", "support", "segment_t0", "segment_t1",
+)  # fmt: skip
+(
+    _set_t, _set_phase, _set_step, _set_zmp, _set_zmp_height, _set_cog_pos, _set_cog_vel,
+    _set_cog_acc, _set_foot_pos_left, _set_foot_vel_left, _set_foot_acc_left,
+    _set_foot_pos_right, _set_foot_vel_right, _set_foot_acc_right, _set_load_left,
+    _set_support, _set_segment_t0, _set_segment_t1,
+) = (getattr(PatternSample, f).__set__ for f in PatternSample.__slots__)  # fmt: skip
+
+
 @dataclass(frozen=True)
 class ThreeMassTerms:
     """The ODE's terms at ``m`` times: ``a``, ``b`` (m,), ``r`` (m, 2), row weights (m,)."""
@@ -329,22 +343,14 @@ class PatternGenerator:
         d = seg.ramp_t1 - seg.t0
         s = (t - seg.t0) / d if d > 0.0 else 1.0
         s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
-        zmp = (
-            seg.zmp_override.eval_scalar(t)
-            if seg.zmp_override is not None
-            else (seg.zmp0 + s * seg.dzmp)
-        )
-        p, v, a = plan.state(t)
+        if seg.zmp_override is not None:
+            zmp = seg.zmp_override.eval_scalar(t)
+        else:  # zmp0 + s dzmp, per component
+            z0, z1 = seg.zmp0.tolist()
+            d0, d1 = seg.dzmp.tolist()
+            zmp = np.array((z0 + s * d0, z1 + s * d1))
+        (p0, p1), (v0, v1), (a0, a1) = plan.state_rows(t).tolist()
         z, zd, zdd = tl.support_height_scalar(t)
-        cog_p = np.empty(3)
-        cog_p[:2] = p
-        cog_p[2] = z + self.gait.cog_height
-        cog_v = np.empty(3)
-        cog_v[:2] = v
-        cog_v[2] = zd
-        cog_a = np.empty(3)
-        cog_a[:2] = a
-        cog_a[2] = zdd
         lp, lv, la = seg.left, _ZERO3, _ZERO3
         rp, rv, ra = seg.right, _ZERO3, _ZERO3
         if seg.kind == "SSP":
@@ -352,26 +358,27 @@ class PatternGenerator:
                 lp, lv, la = seg.swing_at(t)
             else:
                 rp, rv, ra = seg.swing_at(t)
-        return PatternSample(
-            t,
-            seg.kind,
-            seg.step,
-            zmp,
-            seg.zp0 + s * (seg.zp1 - seg.zp0),
-            cog_p,
-            cog_v,
-            cog_a,
-            lp,
-            lv,
-            la,
-            rp,
-            rv,
-            ra,
-            seg.load0 + s * (seg.load1 - seg.load0),
-            seg.support,
-            seg.t0,
-            seg.t1,
-        )
+        # the frozen record, built field by field (what its __init__ does, faster)
+        out = _new(PatternSample)
+        _set_t(out, t)
+        _set_phase(out, seg.kind)
+        _set_step(out, seg.step)
+        _set_zmp(out, zmp)
+        _set_zmp_height(out, seg.zp0 + s * (seg.zp1 - seg.zp0))
+        _set_cog_pos(out, np.array((p0, p1, z + self.gait.cog_height)))
+        _set_cog_vel(out, np.array((v0, v1, zd)))
+        _set_cog_acc(out, np.array((a0, a1, zdd)))
+        _set_foot_pos_left(out, lp)
+        _set_foot_vel_left(out, lv)
+        _set_foot_acc_left(out, la)
+        _set_foot_pos_right(out, rp)
+        _set_foot_vel_right(out, rv)
+        _set_foot_acc_right(out, ra)
+        _set_load_left(out, seg.load0 + s * (seg.load1 - seg.load0))
+        _set_support(out, seg.support)
+        _set_segment_t0(out, seg.t0)
+        _set_segment_t1(out, seg.t1)
+        return out
 
     # ------------------------------------------------------------------ editing (events)
     def set_foothold(self, step: int, pos: ArrayLike) -> None:

@@ -78,6 +78,12 @@ _DIVERGENCE_WARNINGS = (
 _NOISE_BLOCK = 512
 
 
+def _all_finite(a: FloatArray) -> bool:
+    """``np.isfinite(a).all()``: a finite dot product means finite entries; otherwise (an
+    overflow is possible) the full test."""
+    return math.isfinite(a.dot(a)) or bool(np.isfinite(a).all())
+
+
 class SimulationDiverged(RuntimeError):
     """Raised by :meth:`Simulator.step` when asked to continue a diverged simulation."""
 
@@ -107,13 +113,40 @@ class GroundTruth:
     foot_right_rpy: FloatArray
 
 
+# fast construction of the per-cycle frozen records (every field set, as their __init__ does)
+_new = object.__new__
+assert GroundTruth.__slots__ == (
+    "t", "base_pos", "base_rpy", "base_vel", "com", "foot_left", "foot_right",
+    "foot_left_rpy", "foot_right_rpy",
+)  # fmt: skip
+_TRUTH_SET = tuple(getattr(GroundTruth, f).__set__ for f in GroundTruth.__slots__)
+
+
 def mat_to_rpy(mat: ArrayLike) -> FloatArray:
     """Roll, pitch, yaw of a rotation matrix ``Rz(yaw) Ry(pitch) Rx(roll)`` (9 or 3x3)."""
-    r = np.asarray(mat, dtype=np.float64).reshape(3, 3)
-    pitch = math.asin(max(-1.0, min(1.0, -float(r[2, 0]))))
-    roll = math.atan2(float(r[2, 1]), float(r[2, 2]))
-    yaw = math.atan2(float(r[1, 0]), float(r[0, 0]))
+    r00, _, _, r10, _, _, r20, r21, r22 = (
+        np.asarray(mat, dtype=np.float64).reshape(9).tolist()
+    )
+    pitch = math.asin(max(-1.0, min(1.0, -r20)))
+    roll = math.atan2(r21, r22)
+    yaw = math.atan2(r10, r00)
     return np.array([roll, pitch, yaw])
+
+
+assert SensorRecord.__slots__ == (
+    "t", "q", "qd", "imu_quat", "imu_gyro", "imu_accel", "ft_left", "ft_right", "sole_left",
+    "sole_right",
+)  # fmt: skip
+_SENSOR_SET = tuple(getattr(SensorRecord, f).__set__ for f in SensorRecord.__slots__)
+assert Wrench.__slots__ == ("force", "torque")
+_set_force, _set_torque = (getattr(Wrench, f).__set__ for f in Wrench.__slots__)
+
+
+def _wrench(force: FloatArray, torque: FloatArray) -> Wrench:
+    w = _new(Wrench)
+    _set_force(w, force)
+    _set_torque(w, torque)
+    return w
 
 
 def surface_height_at(boxes: Sequence[Box], x: float, y: float) -> float:
@@ -199,6 +232,15 @@ class Simulator:
         self._noise = np.zeros((0, m.nsensordata))
         self._noise_quat = np.zeros((0, 4))
         self._noise_i = 0
+        # views of the MjData arrays read or written every cycle (fixed buffers)
+        d = self.data
+        self._d_sensordata = d.sensordata
+        self._d_ctrl = d.ctrl
+        self._d_qpos = d.qpos
+        self._d_qvel = d.qvel
+        self._d_xmat = d.xmat
+        self._d_warning_number = d.warning.number
+        self._fall_list: list[bool] = fall.tolist()
         self.reset_standing()
 
     @staticmethod
@@ -280,7 +322,7 @@ class Simulator:
 
     def read_sensors(self) -> SensorRecord:
         """This cycle's sensor record, from ``data.sensordata`` only (see module docstring)."""
-        sd = self.data.sensordata.copy()
+        sd = self._d_sensordata.copy()
         ft = sd[self._sl_ft]
         np.negative(ft, out=ft)  # MuJoCo: leg on foot -> record: foot on leg
         quat = sd[self._sl_quat]
@@ -294,18 +336,22 @@ class Simulator:
             mujoco.mju_mulQuat(tmp, quat, self._noise_quat[i])  # body-frame rotation error
             quat[:] = tmp
             self._noise_i = i + 1
-        return SensorRecord(
-            t=float(self.data.time),
-            q=sd[self._sl_q],
-            qd=sd[self._sl_qd],
-            imu_quat=quat,
-            imu_gyro=sd[self._sl_gyro],
-            imu_accel=sd[self._sl_accel],
-            ft_left=Wrench(force=sd[self._sl_lf], torque=sd[self._sl_lt]),
-            ft_right=Wrench(force=sd[self._sl_rf], torque=sd[self._sl_rt]),
-            sole_left=sd[self._sl_sole_l],
-            sole_right=sd[self._sl_sole_r],
-        )
+        rec = _new(SensorRecord)
+        (
+            set_t, set_q, set_qd, set_quat, set_gyro, set_accel, set_ftl, set_ftr, set_sl,
+            set_sr,
+        ) = _SENSOR_SET  # fmt: skip
+        set_t(rec, float(self.data.time))
+        set_q(rec, sd[self._sl_q])
+        set_qd(rec, sd[self._sl_qd])
+        set_quat(rec, quat)
+        set_gyro(rec, sd[self._sl_gyro])
+        set_accel(rec, sd[self._sl_accel])
+        set_ftl(rec, _wrench(sd[self._sl_lf], sd[self._sl_lt]))
+        set_ftr(rec, _wrench(sd[self._sl_rf], sd[self._sl_rt]))
+        set_sl(rec, sd[self._sl_sole_l])
+        set_sr(rec, sd[self._sl_sole_r])
+        return rec
 
     def apply(self, cmd: CommandRecord) -> None:
         """Set the joint position commands (clipped to the hardware ranges by MuJoCo).
@@ -317,16 +363,16 @@ class Simulator:
         if q.shape != (N_JOINTS,):
             self._bad_command = f"diverged: joint command of shape {q.shape}, not ({N_JOINTS},)"
             return
-        if not np.isfinite(q).all():
+        if not _all_finite(q):
             bad = [JOINT_NAMES[i] for i in np.flatnonzero(~np.isfinite(q))]
             self._bad_command = f"diverged: non-finite joint command for {', '.join(bad)}"
             return
-        ctrl = self.data.ctrl
+        ctrl = self._d_ctrl
         ctrl[:N_JOINTS] = q
         qd = cmd.qd_des
         if qd is None:
             ctrl[N_JOINTS:] = 0.0
-        elif qd.shape == (N_JOINTS,) and np.isfinite(qd).all():
+        elif qd.shape == (N_JOINTS,) and _all_finite(qd):
             ctrl[N_JOINTS:] = qd
         else:
             self._bad_command = "diverged: non-finite or misshaped joint velocity command"
@@ -359,31 +405,30 @@ class Simulator:
         if self._bad_command is not None:
             return self._bad_command
         d = self.data
-        if d.warning.number.any():
+        if any(self._d_warning_number.tolist()):
             for w in _DIVERGENCE_WARNINGS:
                 info = d.warning[w]
                 if info.number > 0:
                     return f"diverged: MuJoCo warning {w.name} (info {info.lastinfo})"
-        qvel, qpos = d.qvel, d.qpos
-        v2 = float(qvel @ qvel)  # NaN fails the comparison too
+        qvel, qpos = self._d_qvel, self._d_qpos
+        v2 = float(qvel.dot(qvel))  # NaN fails the comparison too
         if not v2 < MAX_QVEL * MAX_QVEL:
             return f"diverged: |qvel| = {math.sqrt(v2):.3g} at t={d.time:.4f}"
-        p2 = float(qpos @ qpos)
+        p2 = float(qpos.dot(qpos))
         if not p2 < MAX_QPOS * MAX_QPOS:
             return f"diverged: |qpos| = {math.sqrt(p2):.3g} at t={d.time:.4f}"
         ncon = d.ncon
         if ncon:
-            geoms = d.contact.geom[:ncon]
-            hit = self._fall_geom[geoms]
-            if hit.any():
-                i, k = np.argwhere(hit)[0]
-                name = self.model.geom(int(geoms[i, k])).name
-                return f"fell: {name} touches the ground at t={d.time:.3f}"
-        zz = float(d.xmat[self._ub, 8])
+            fall = self._fall_list
+            for g1, g2 in d.contact.geom[:ncon].tolist():  # the first hit, row-major order
+                if fall[g1] or fall[g2]:
+                    name = self.model.geom(g1 if fall[g1] else g2).name
+                    return f"fell: {name} touches the ground at t={d.time:.3f}"
+        zz = float(self._d_xmat[self._ub, 8])
         if zz < self._cos_tilt:
             tilt = math.degrees(math.acos(max(-1.0, min(1.0, zz))))
             return f"fell: upper body tilted {tilt:.0f} deg at t={d.time:.3f}"
-        z = float(qpos[2])
+        z = float(qpos[2])  # (qpos: the view of d.qpos)
         if z < 0.5 * self._start_height:
             return (
                 f"fell: upper body at {z:.2f} m, below half its start height "
@@ -397,14 +442,19 @@ class Simulator:
         """Ground-truth base pose, CoM and feet (for logging and metrics, not the controller)."""
         d = self.data
         lf, rf = self._feet
-        return GroundTruth(
-            t=float(d.time),
-            base_pos=d.xpos[self._ub].copy(),
-            base_rpy=mat_to_rpy(d.xmat[self._ub]),
-            base_vel=d.qvel[0:3].copy(),
-            com=d.subtree_com[self._ub].copy(),
-            foot_left=d.xpos[lf].copy(),
-            foot_right=d.xpos[rf].copy(),
-            foot_left_rpy=mat_to_rpy(d.xmat[lf]),
-            foot_right_rpy=mat_to_rpy(d.xmat[rf]),
-        )
+        ub = self._ub
+        xpos, xmat = d.xpos, self._d_xmat
+        out = _new(GroundTruth)
+        (
+            set_t, set_pos, set_rpy, set_vel, set_com, set_fl, set_fr, set_fl_rpy, set_fr_rpy,
+        ) = _TRUTH_SET  # fmt: skip
+        set_t(out, float(d.time))
+        set_pos(out, xpos[ub].copy())
+        set_rpy(out, mat_to_rpy(xmat[ub]))
+        set_vel(out, self._d_qvel[0:3].copy())
+        set_com(out, d.subtree_com[ub].copy())
+        set_fl(out, xpos[lf].copy())
+        set_fr(out, xpos[rf].copy())
+        set_fl_rpy(out, mat_to_rpy(xmat[lf]))
+        set_fr_rpy(out, mat_to_rpy(xmat[rf]))
+        return out
