@@ -202,8 +202,10 @@ class EventConfig:
 
     contact_force: float = 60.0
     """F/T normal force above which a foot is in contact [N]."""
-    contact_touch: float = 20.0
-    """Sole switch force above which a sole area reports contact [N]."""
+    contact_touch: float = 2.0
+    """Sole switch force above which a sole area reports contact [N] (a switch: a foot
+    resting on the ground with no load yet must register, or every on-time touchdown of a
+    lag-free swing would start a glide)."""
     contact_debounce: int = 3
     """Consecutive cycles a contact must persist before it counts."""
     liftoff_ignore: float = 0.3

@@ -41,8 +41,6 @@ _EYE9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 _QUAT_ID = np.array([1.0, 0.0, 0.0, 0.0])
 _QUAT_ID4 = (1.0, 0.0, 0.0, 0.0)
 Vec = tuple[float, float, float]
-VELOCITY_FILTER = 0.05
-"""Per-cycle gain of the first-order filter on the velocity feedforward (20 ms at 1 kHz)."""
 TOE_OFF_MARGIN = math.radians(3.0)
 """Toe-off keeps a trailing swing foot's ankle pitch this far inside its software range."""
 TOE_OFF_MAX = math.radians(40.0)
@@ -128,7 +126,8 @@ class WalkingController:
         )
         self.com_correction = np.zeros(3)
         self._ankle_lo = p.software_range("r_ankle_pitch")[0]
-        self._q_prev: FloatArray | None = None
+        self._qn_prev: FloatArray | None = None
+        self._last_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._qd = np.zeros(len(q_stand))
         self.pattern.start()
         self.machine = PhaseMachine(cfg, self.pattern)
@@ -246,6 +245,7 @@ class WalkingController:
             rol, ror = offsets.rot_left.tolist(), offsets.rot_right.tolist()
             rl = rpy_to_rows(rol[0], rol[1], 0.0)
             rr = rpy_to_rows(ror[0], ror[1], 0.0)
+        self._last_body = body
         res = ik.solve_scalar(p, body, _EYE9, al, rl, ar, rr)
         sw = cmd.swing
         if (
@@ -307,13 +307,33 @@ class WalkingController:
                 break
         return res
 
+    def _nominal_q(self, cmd: Command, body: tuple[float, float, float]) -> FloatArray:
+        """Joint positions of the pattern alone (no stabilizer offsets), for the feedforward."""
+        p = self.robot
+        k0, k1, k2 = self.ankle.tolist()
+        l0, l1, l2 = cmd.foot_left.tolist()
+        r0, r1, r2 = cmd.foot_right.tolist()
+        al = (l0 + k0, l1 + k1, l2 + k2)
+        ar = (r0 + k0, r1 + k1, r2 + k2)
+        res = ik.solve_scalar(p, body, _EYE9, al, _EYE9, ar, _EYE9)
+        sw = cmd.swing
+        if (
+            sw is not None
+            and cmd.phase == "SSP"
+            and not float(res.q[_ANKLE_PITCH[sw]]) >= self._ankle_lo + TOE_OFF_MARGIN
+        ):
+            eye = np.eye(3)
+            res = self._toe_off(res, sw, np.array(body), np.array(al), eye, np.array(ar), eye)
+        return res.q
+
     def step(self, s: SensorRecord) -> CommandRecord:
         """One control cycle."""
         t = s.t
         contact = self.contacts.update(s)
         ctx = self.machine.ctx
         cmd = self.machine.update(t, contact)
-        if ctx.reset_offset:
+        folded = bool(ctx.reset_offset)
+        if folded:
             for side in ctx.reset_offset:  # a phase folded the foot's offset into the plan
                 self.descent.touchdown(side, float(cmd.cog_pos[2]))
             ctx.reset_offset.clear()
@@ -371,6 +391,11 @@ class WalkingController:
         np.minimum(self.q_min, q, out=self.q_min)
         np.maximum(self.q_max, q, out=self.q_max)
         self._parts = est
+        # where the feet are, by the kinematics from the supporting foot (ground points),
+        # for the phases: a touchdown's height is where the foot actually stopped
+        ah = self.robot.ankle_height
+        ctx.feet_measured["l"] = (est.ankle_left[0], est.ankle_left[1], est.ankle_left[2] - ah)
+        ctx.feet_measured["r"] = (est.ankle_right[0], est.ankle_right[1], est.ankle_right[2] - ah)
         self._estimate_rec = None
         mc = self._model_com_of
         cog_ref = np.array(mc[1] if mc is not None and mc[0] is cmd else self._model_com(cmd))
@@ -394,18 +419,19 @@ class WalkingController:
         set_fzr(tel, est.fz_right)
         set_jl(tel, limited)
         self.telemetry = tel
+        # velocity feedforward of the servos: the derivative of the *nominal* joint motion (the
+        # IK of the pattern without the stabilizer's offsets, same body), unfiltered, so the
+        # joints follow the pattern without lag; the stabilizer's small, fast corrections get
+        # no feedforward (differentiated, they would drive the damping loop). In a cycle in
+        # which a phase folded an offset into the plan (the nominal command jumps, the total
+        # does not) the previous feedforward is kept.
         qd = self._qd
-        q_prev = self._q_prev
-        if q_prev is not None:
-            # velocity feedforward of the servos: the command's derivative, low-passed so the
-            # force control's small corrections are not amplified by the damping gain
-            # (in place, the same operations as qd += VF * ((q - q_prev) / dt - qd))
-            d = q - q_prev
-            d /= self.dt
-            d -= qd
-            d *= VELOCITY_FILTER
-            qd += d
-        self._q_prev = q
+        qn = self._nominal_q(cmd, self._last_body)
+        qn_prev = self._qn_prev
+        if qn_prev is not None and not folded:
+            np.subtract(qn, qn_prev, out=qd)
+            qd /= self.dt
+        self._qn_prev = qn
         out = _new(CommandRecord)
         _set_q_des(out, q)
         _set_qd_des(out, qd.copy())

@@ -147,6 +147,8 @@ class PhaseContext:
         reset_offset: feet whose stabilizer offset the controller is to fold into the plan
             (reset to zero) this cycle, because a phase moved the plan to where the foot is.
         replanned_step: the step the CoG was last replanned for.
+        feet_measured: each foot's ground point estimated from the encoders and the IMU
+            (anchored at the supporting foot) in the previous cycle, from the controller.
         glide_s: the running glide's duration (0 outside the glide phase).
     """
 
@@ -161,6 +163,7 @@ class PhaseContext:
     reset_offset: set[str] = field(default_factory=set)
     replanned_step: int = 0
     glide_s: float = 0.0
+    feet_measured: dict[str, tuple[float, float, float]] = field(default_factory=dict)
 
     def swing_touching(self) -> bool:
         """The swing foot of the running step is in contact past the lift-off share."""

@@ -190,11 +190,15 @@ class Glide(Phase):
         seg = tl.segment_at(t)
         if seg.kind == "SSP" and seg.t1 > t:
             pattern.shift_after(t, t - seg.t1)
-        # the foothold actually found, the force control's lowering included; later
-        # footholds at its height
+        # the foothold actually found: where the commanded foot is in x, y; in z where the
+        # foot stopped by the kinematics (the command, lowered by the force control, is a
+        # little below by the time contact is confirmed); later footholds at its height
         foot = ctx.last.foot_left if st.swing == "l" else ctx.last.foot_right
         found = np.array(foot, dtype=np.float64)
         found[2] += ctx.swing_offset[st.swing]
+        measured = ctx.feet_measured.get(st.swing)
+        if measured is not None:
+            found[2] = max(found[2], measured[2])
         pattern.set_foothold(st.step, found)
         ctx.reset_offset.add(st.swing)
         # eq. (3): the shortened DSP; eq. (5): its ZMP from where it is to the new foot
