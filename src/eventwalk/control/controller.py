@@ -43,6 +43,9 @@ _QUAT_ID4 = (1.0, 0.0, 0.0, 0.0)
 Vec = tuple[float, float, float]
 TOE_OFF_MARGIN = math.radians(3.0)
 """Toe-off keeps a trailing swing foot's ankle pitch this far inside its software range."""
+REACH_MARGIN = math.radians(6.0)
+"""A gliding swing foot is not lowered further once its knee is this close to straight."""
+_KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in ("l", "r")}
 TOE_OFF_MAX = math.radians(40.0)
 """Largest toe-off pitch (inside the toe joint's software range)."""
 TOE_OFF_ITERATIONS = 4
@@ -127,6 +130,8 @@ class WalkingController:
         self.com_correction = np.zeros(3)
         self._ankle_lo = p.software_range("r_ankle_pitch")[0]
         self._qn_prev: FloatArray | None = None
+        self._q_last = q_stand
+        self._knee_lo = p.software_range("l_knee")[0]
         self._last_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._qd = np.zeros(len(q_stand))
         self.pattern.start()
@@ -351,8 +356,10 @@ class WalkingController:
             # stabilizer treats the stance foot as the only support
             assert sw is not None
             share = load_left if sw == "l" else 1.0 - load_left
+            # the descent stops where the leg is stretched (its knee near the software limit)
+            at_reach = self._q_last[_KNEE[sw]] < self._knee_lo + REACH_MARGIN
             ctx.swing_offset[sw] = self.descent.lower(
-                sw, share * self.stabilizer.weight, meas[sw].fz
+                sw, share * self.stabilizer.weight, meas[sw].fz, at_reach
             )
             force[sw] = False
             load_left = 0.0 if sw == "l" else 1.0
@@ -384,6 +391,7 @@ class WalkingController:
             cmd = replace(cmd, cog_pos=cog)
         res = self._ik(cmd, offsets)
         q = res.q
+        self._q_last = q
         limited = res.limited
         if limited:
             self.joint_limit = True

@@ -42,8 +42,18 @@ class SwingDescent:
         self._fade: tuple[float, float, float] | None = None
         """After a touchdown: (body lowering at contact, plan height then, plan height end)."""
 
-    def lower(self, side: str, f_desired: float, f_measured: float) -> float:
-        """Lower foot ``side`` for one cycle; returns the foot's offset (<= 0) [m]."""
+    def lower(
+        self, side: str, f_desired: float, f_measured: float, at_reach: bool = False
+    ) -> float:
+        """Lower foot ``side`` for one cycle; returns the foot's offset (<= 0) [m].
+
+        ``at_reach``: the leg is (nearly) stretched: the foot is raised back at the descent
+        speed, so the search goes no further than the leg reaches while the foot moves on
+        horizontally (the body's lowering may still bring it down).
+        """
+        if at_reach:
+            self.depth[side] = max(self.depth[side] - self.speed * self.dt, 0.0)
+            return -self.depth[side]
         rate = min(self.speed, self.gain * max(f_desired - f_measured, 0.0))
         self.depth[side] = min(self.depth[side] + rate * self.dt, self.limit)
         return -self.depth[side]
