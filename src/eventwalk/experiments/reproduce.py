@@ -63,7 +63,7 @@ from eventwalk.experiments.scenarios import (
 )
 from eventwalk.experiments.store import RunStore
 from eventwalk.experiments.sweep import SweepProgress, SweepResult, sweep_heights
-from eventwalk.sim.terrain import DEFAULT_EDGE, DEFAULT_OBSTACLE_X
+from eventwalk.sim.terrain import DEFAULT_EDGE, DEFAULT_OBSTACLE_HEIGHT, DEFAULT_OBSTACLE_X
 
 QUICK_INCREMENT = 0.005
 """``--quick``: heights in steps of 0.5 cm."""
@@ -607,7 +607,8 @@ def reproduce(
     ]
     obstacle_body = (
         f"Terrain `obstacle`: the platform ({fmt_cm(s.obstacle_height)} cm, above the paper's "
-        "3.4 cm limit of the normal control), then a 3 cm box on the ground under step "
+        "3.4 cm limit of the normal control), then a "
+        f"{fmt_cm(DEFAULT_OBSTACLE_HEIGHT)} cm box on the ground under step "
         f"{obstacle_step}'s foothold: a late contact at step {edge_step}, then an early one "
         f"at step {obstacle_step}.\n\n"
     ) + pitch_body(fig11, "obstacle", [s.obstacle_height]) + (
