@@ -132,6 +132,7 @@ class WalkingController:
         self._qn_prev: FloatArray | None = None
         self._q_last = q_stand
         self._knee_lo = p.software_range("l_knee")[0]
+        self._motor_lag = np.array([p.servo(n).time_constant for n in JOINT_NAMES])
         self._last_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._qd = np.zeros(len(q_stand))
         self.pattern.start()
@@ -441,7 +442,8 @@ class WalkingController:
             qd /= self.dt
         self._qn_prev = qn
         out = _new(CommandRecord)
-        _set_q_des(out, q)
+        # the motor lag (first order, time constant T) is led by the feedforward: q + T qd
+        _set_q_des(out, q + self._motor_lag * qd)
         _set_qd_des(out, qd.copy())
         return out
 
