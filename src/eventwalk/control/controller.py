@@ -132,7 +132,6 @@ class WalkingController:
         self._qn_prev: FloatArray | None = None
         self._q_last = q_stand
         self._knee_lo = p.software_range("l_knee")[0]
-        self._motor_lag = np.array([p.servo(n).time_constant for n in JOINT_NAMES])
         self._last_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self._qd = np.zeros(len(q_stand))
         self.pattern.start()
@@ -442,8 +441,7 @@ class WalkingController:
             qd /= self.dt
         self._qn_prev = qn
         out = _new(CommandRecord)
-        # the motor lag (first order, time constant T) is led by the feedforward: q + T qd
-        _set_q_des(out, q + self._motor_lag * qd)
+        _set_q_des(out, q)
         _set_qd_des(out, qd.copy())
         return out
 
