@@ -231,7 +231,6 @@ class WalkingController:
         """
         # scalar arithmetic throughout, operation for operation that of the array expressions
         # ``body = cog_pos - body_offset + com_correction``, ``ankle = foot + ankle offset``
-        p = self.robot
         cc = self.com_correction
         c0, c1, c2 = cc.tolist()
         g0, g1, g2 = cmd.cog_pos.tolist()
@@ -251,17 +250,7 @@ class WalkingController:
             rl = rpy_to_rows(rol[0], rol[1], 0.0)
             rr = rpy_to_rows(ror[0], ror[1], 0.0)
         self._last_body = body
-        res = ik.solve_scalar(p, body, _EYE9, al, rl, ar, rr)
-        sw = cmd.swing
-        if (
-            sw is not None
-            and cmd.phase == "SSP"
-            and not float(res.q[_ANKLE_PITCH[sw]]) >= self._ankle_lo + TOE_OFF_MARGIN
-        ):  # (the toe-off's own early return, checked before building its arrays)
-            res = self._toe_off(
-                res, sw, np.array(body), np.array(al), np.array(rl).reshape(3, 3),
-                np.array(ar), np.array(rr).reshape(3, 3),
-            )  # fmt: skip
+        res = self._solve_legs(cmd, body, al, rl, ar, rr)
         m0, m1, m2 = self.estimator.com_scalar(res.q, body, _QUAT_ID4)
         mc = self._model_com(cmd)
         self._model_com_of = (cmd, mc)
@@ -314,22 +303,36 @@ class WalkingController:
 
     def _nominal_q(self, cmd: Command, body: tuple[float, float, float]) -> FloatArray:
         """Joint positions of the pattern alone (no stabilizer offsets), for the feedforward."""
-        p = self.robot
         k0, k1, k2 = self.ankle.tolist()
         l0, l1, l2 = cmd.foot_left.tolist()
         r0, r1, r2 = cmd.foot_right.tolist()
         al = (l0 + k0, l1 + k1, l2 + k2)
         ar = (r0 + k0, r1 + k1, r2 + k2)
-        res = ik.solve_scalar(p, body, _EYE9, al, _EYE9, ar, _EYE9)
+        return self._solve_legs(cmd, body, al, _EYE9, ar, _EYE9).q
+
+    def _solve_legs(
+        self,
+        cmd: Command,
+        body: tuple[float, float, float],
+        al: tuple[float, float, float],
+        rl: ik.Mat,
+        ar: tuple[float, float, float],
+        rr: ik.Mat,
+    ) -> ik.IKResult:
+        """The leg IK of ankle targets ``al``/``ar`` (rotations row-major 9-tuples), with
+        toe-off of a swing foot whose ankle would near its limit (:meth:`_toe_off`)."""
+        res = ik.solve_scalar(self.robot, body, _EYE9, al, rl, ar, rr)
         sw = cmd.swing
         if (
             sw is not None
             and cmd.phase == "SSP"
             and not float(res.q[_ANKLE_PITCH[sw]]) >= self._ankle_lo + TOE_OFF_MARGIN
-        ):
-            eye = np.eye(3)
-            res = self._toe_off(res, sw, np.array(body), np.array(al), eye, np.array(ar), eye)
-        return res.q
+        ):  # (the toe-off's own early return, checked before building its arrays)
+            res = self._toe_off(
+                res, sw, np.array(body), np.array(al), np.array(rl).reshape(3, 3),
+                np.array(ar), np.array(rr).reshape(3, 3),
+            )  # fmt: skip
+        return res
 
     def step(self, s: SensorRecord) -> CommandRecord:
         """One control cycle."""
