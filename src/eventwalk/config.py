@@ -150,7 +150,7 @@ class ControlConfig:
     """Foot force admittance return time constant [s]."""
     swing_force_gain: float = 3e-3
     """Admittance ``K_S`` lifting a swing foot that touches before the planned end of its
-    swing [m / (N s)] (its planned load is zero)."""
+    swing [m / (N s)] (its planned load is zero); in the modes with the impact phase only."""
     swing_release: float = 0.01
     """Time constant with which that lift is released once the DSP begins [s]."""
     max_foot_rotation: float = 0.15

@@ -138,7 +138,11 @@ class WalkingController:
         self.machine = PhaseMachine(cfg, self.pattern)
         self.descent = SwingDescent(cfg.control, cfg.events, self.dt)
         self.contacts = ContactDetector(cfg.events)
-        self.stabilizer = Stabilizer(cfg.control, float(model.body_mass.sum()), self.dt)
+        # the swing foot's yield on an early touch is an early-contact response: not in
+        # the clock-timed ``normal`` mode, whose swing foot is purely position controlled
+        self.stabilizer = Stabilizer(
+            cfg.control, float(model.body_mass.sum()), self.dt, swing_yield=cfg.impact_enabled
+        )
         self.anchor: dict[str, FloatArray | Vec] = {
             "l": left0 + self.ankle,
             "r": right0 + self.ankle,

@@ -46,7 +46,9 @@ The ideal pattern is modified in three steps every control cycle:
    offsets return to zero with ``tau``. Its planned load is zero, so when it touches the
    ground before the planned end of the swing (flat ground, the robot a millimetre lower
    than planned) a vertical law lifts it by ``d(dz_s)/dt = K_S F_s - dz_s / tau``
-   instead of letting it push the robot over.
+   instead of letting it push the robot over. That yield is a response to early contact,
+   so it is off (``swing_yield=False``) in the paper's ``normal`` mode, whose swing foot is
+   purely position controlled ("without either EC or LC response", method.md §6.3).
 """
 
 from __future__ import annotations
@@ -198,8 +200,12 @@ def _xy(a: FloatArray) -> tuple[float, float]:
 class Stabilizer:
     """Inclination control, load split and foot admittance, integrated at the control rate."""
 
-    def __init__(self, cfg: ControlConfig, total_mass: float, dt: float) -> None:
+    def __init__(
+        self, cfg: ControlConfig, total_mass: float, dt: float, *, swing_yield: bool = True
+    ) -> None:
         self.cfg = cfg
+        self.swing_gain = cfg.swing_force_gain if swing_yield else 0.0
+        """``K_S`` in use: the config's, or 0 when the swing foot does not yield."""
         self.weight = total_mass * G
         self.dt = dt
         self.rot = {"l": np.zeros(2), "r": np.zeros(2)}
@@ -300,7 +306,7 @@ class Stabilizer:
         for side in ("l", "r"):
             z = self.dz_swing[side] * (1.0 - release)
             if not force_controlled[side] and contact[side]:
-                z += cfg.swing_force_gain * max(meas[side].fz, 0.0) * dt  # lift
+                z += self.swing_gain * max(meas[side].fz, 0.0) * dt  # lift
             self.dz_swing[side] = float(min(max(z, -cfg.max_foot_dz), cfg.max_foot_dz))
         return _foot_offsets(
             self.rot["l"].copy(),
