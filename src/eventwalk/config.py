@@ -165,6 +165,16 @@ class ControlConfig:
     """Normal force [N] below which a foot taking the load has not found the ground."""
     max_foot_dz: float = 0.05
     """Clamp on the admittance foot height change in double support [m]."""
+    swing_height_gain: float = 20.0
+    """Integral gain ``K`` of the swing foot's height feedback from the encoders [1/s]
+    (:mod:`~eventwalk.control.swing_height`; 0: off)."""
+    swing_height_clearance: float = 0.001
+    """Height above the stance foot's (loaded) level at which that feedback ends the swing
+    [m]."""
+    swing_height_max: float = 0.004
+    """Bound on the swing height correction [m]."""
+    swing_height_release: float = 0.02
+    """Time constant with which the swing height correction is released after the SSP [s]."""
     max_glide_dz: float = 0.12
     """Clamp on how far the force control may lower a gliding swing foot [m]."""
     cop_back: float = 0.05
@@ -191,6 +201,10 @@ class ControlConfig:
         check_range("control.touchdown_force", self.touchdown_force, 0.0, 600.0)
         check_range("control.max_foot_dz_rate", self.max_foot_dz_rate, 0.001, 10.0)
         check_range("control.max_glide_dz", self.max_glide_dz, 0.0, 0.3)
+        check_range("control.swing_height_gain", self.swing_height_gain, 0.0, 1000.0)
+        check_range("control.swing_height_clearance", self.swing_height_clearance, -0.01, 0.01)
+        check_range("control.swing_height_max", self.swing_height_max, 0.0, 0.05)
+        check_range("control.swing_height_release", self.swing_height_release, 0.002, 1.0)
         check_range("control.cop_back", self.cop_back, 0.0, 0.3)
         check_range("control.cop_front", self.cop_front, 0.0, 0.3)
         check_range("control.cop_side", self.cop_side, 0.0, 0.2)
@@ -224,6 +238,13 @@ class EventConfig:
     """Vertical admittance ``K_F`` lowering a gliding swing foot [m / (N s)]: with the load
     shifting towards the foot over a DSP's duration it reaches ``glide_lower_speed`` after
     about a quarter of it."""
+    glide_blend_time: float = 0.0
+    """Time over which the swing foot's eq. (8) motion is blended in at the glide start
+    [s]. 0 (the default) is the paper's rule unblended: the foot starts moving with the
+    CoG at once. A blend softens the foot's landing after a glide of a few milliseconds,
+    but it leaves the foot behind the CoG in long glides (drops of 6-9 cm fall with 0.1 s);
+    with the swing height feedback (``ControlConfig.swing_height_gain``) such short glides
+    no longer occur on flat ground."""
     glide_lateral: bool = True
     """Apply the orbital-energy foothold rule (eqs. 7-9) in the frontal plane too (the paper
     derives it in the sagittal plane, "equivalent for the frontal plane"): without it the
@@ -250,6 +271,7 @@ class EventConfig:
         check_range("events.nominal_window", self.nominal_window, 0.0, 0.2)
         check_range("events.glide_body_share", self.glide_body_share, 0.0, 1.0)
         check_range("events.glide_force_gain", self.glide_force_gain, 0.0, 0.1)
+        check_range("events.glide_blend_time", self.glide_blend_time, 0.0, 1.0)
         check_range("events.stop_time", self.stop_time, 0.001, 0.5)
 
 

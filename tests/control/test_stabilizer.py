@@ -161,3 +161,27 @@ def test_touchdown_lowers_a_foot_that_takes_load_without_ground():
     assert fast < slow < 0.0
     # about 9 cycles at 0.1 m/s on top (the first cycle has no rising share yet)
     assert slow - fast == pytest.approx(0.5 * 9 * 0.1e-3, rel=0.05)
+
+
+@pytest.mark.parametrize("swing_yield", [True, False])
+def test_early_touching_swing_foot_yields_only_with_the_impact_modes(swing_yield: bool):
+    # SSP on the left; the position-controlled right swing foot touches with 200 N
+    feet = {"l": np.array([0.0, 0.1]), "r": np.array([0.3, -0.1])}
+    meas = {
+        "l": FootMeasurement(400.0, np.array([0.0, 0.1])),
+        "r": FootMeasurement(200.0, np.array([0.3, -0.1])),
+    }
+    st = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, swing_yield=swing_yield)
+    off = None
+    for _ in range(10):
+        off = st.update(
+            roll=0.0, pitch=0.0, roll_rate=0.0, pitch_rate=0.0,
+            cop_ref={"l": feet["l"], "r": feet["r"]}, load_left=1.0,
+            contact={"l": True, "r": True}, force_controlled={"l": True, "r": False},
+            feet_xy=feet, meas=meas,
+        )
+    assert off is not None
+    if swing_yield:  # lifted by K_S F dt per cycle (less the small release)
+        assert off.dz_right == pytest.approx(10 * 3e-3 * 200.0 * 1e-3, rel=0.05)
+    else:  # purely position controlled (the paper's normal mode)
+        assert off.dz_right == 0.0

@@ -6,6 +6,7 @@ import pytest
 
 from eventwalk.planning.orbital_energy import (
     GlideReference,
+    blend_weight,
     energy_pivot,
     glide_foothold,
     orbital_energy,
@@ -76,3 +77,20 @@ def test_replanned_next_foothold_eq10():
     # at the reference energy already, nothing moves
     same = GlideReference.at_end_of_ssp(n_x=nx, n_xd=nxd, n_xp=x_next, z=1.0)
     assert replan_next_foothold(same, x_next, nx, nxd, 0.75) == pytest.approx(x_next)
+
+
+def test_blend_into_eq8_starts_at_rest_and_ends_at_one():
+    assert blend_weight(0.0, 0.1) == (0.0, 0.0)
+    w, rate = blend_weight(0.05, 0.1)
+    assert w == pytest.approx(0.5)
+    assert rate == pytest.approx(1.5 / 0.1)  # 6 u (1 - u) / T at u = 1/2
+    assert blend_weight(0.1, 0.1) == (1.0, 0.0)
+    assert blend_weight(0.3, 0.1) == (1.0, 0.0)
+    # the unblended paper rule
+    assert blend_weight(0.0, 0.0) == (1.0, 0.0)
+    # monotone, and its rate is its derivative
+    ws = [blend_weight(0.001 * i, 0.1)[0] for i in range(101)]
+    assert all(b >= a for a, b in zip(ws, ws[1:], strict=False))
+    h = 1e-6
+    num = (blend_weight(0.03 + h, 0.1)[0] - blend_weight(0.03 - h, 0.1)[0]) / (2 * h)
+    assert blend_weight(0.03, 0.1)[1] == pytest.approx(num, rel=1e-6)

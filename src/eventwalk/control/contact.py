@@ -21,6 +21,8 @@ class FootContact:
     def __init__(self, cfg: EventConfig, initial: bool = True) -> None:
         self.cfg = cfg
         self.state = initial
+        self.touching = initial
+        """The undebounced signal of the last cycle."""
         self._count = 0
 
     def raw(self, fz: float, heel: float, toe: float) -> bool:
@@ -31,6 +33,7 @@ class FootContact:
     def update(self, fz: float, heel: float, toe: float) -> bool:
         """Feed one cycle's readings; returns the debounced state."""
         r = self.raw(fz, heel, toe)
+        self.touching = r
         if r == self.state:
             self._count = 0
         else:

@@ -28,6 +28,7 @@ from eventwalk.control.kinematics import rpy_to_matrix, rpy_to_rows
 from eventwalk.control.lumping import lump_three_mass
 from eventwalk.control.stabilizer import FootMeasurement, FootOffsets, Stabilizer
 from eventwalk.control.swing_descent import SwingDescent
+from eventwalk.control.swing_height import SwingHeightFeedback
 from eventwalk.phases.base import Command, StepEvent
 from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
@@ -137,6 +138,7 @@ class WalkingController:
         self.pattern.start()
         self.machine = PhaseMachine(cfg, self.pattern)
         self.descent = SwingDescent(cfg.control, cfg.events, self.dt)
+        self.swing_height = SwingHeightFeedback(cfg.control, self.dt)
         self.contacts = ContactDetector(cfg.events)
         # the swing foot's yield on an early touch is an early-contact response: not in
         # the clock-timed ``normal`` mode, whose swing foot is purely position controlled
@@ -391,6 +393,18 @@ class WalkingController:
                 offsets = replace(offsets, dz_left=offsets.dz_left + lowered)
             else:
                 offsets = replace(offsets, dz_right=offsets.dz_right + lowered)
+        # the swing foot's height from the encoders (SwingHeightFeedback), in the SSP
+        hl, hr = self.swing_height.update(
+            sw if cmd.phase == "SSP" else None,
+            (est.ankle_left, est.ankle_right),
+            (cmd.foot_left, cmd.foot_right),
+            touching=sw is not None
+            and (self.contacts.left if sw == "l" else self.contacts.right).touching,
+        )
+        if hl != 0.0 or hr != 0.0:
+            offsets = replace(
+                offsets, dz_left=offsets.dz_left + hl, dz_right=offsets.dz_right + hr
+            )
         body_dz = self.descent.body_offset(float(cmd.cog_pos[2]))
         if body_dz != 0.0:
             cog = cmd.cog_pos.copy()

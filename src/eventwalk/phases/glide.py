@@ -13,7 +13,10 @@ seeking a firm contact:
   forwards while the stance foot stays on the ground.
 * **Swing foot, horizontal** (eqs. 7-9): the foothold moves so that the linear inverted
   pendulum keeps the orbital energy it had at the end of the SSP about the planned foothold
-  (:mod:`~eventwalk.planning.orbital_energy`), in x and, equally, in y.
+  (:mod:`~eventwalk.planning.orbital_energy`), in x and, equally, in y. The rule moves the
+  foot with the CoG, at the CoG's speed, from the first cycle; ``EventConfig.
+  glide_blend_time`` > 0 blends it in from the planned foothold instead, so the foot, at
+  rest at the end of its swing, gets no velocity step (off by default).
 
 On contact: the foot's position (with the force control's lowering) becomes the foothold
 and every later foothold is planned at its height; the DSP is shortened (eq. 3, the later
@@ -30,7 +33,12 @@ import numpy as np
 
 from eventwalk.phases.base import Command, Phase, PhaseContext
 from eventwalk.planning.event_timing import dsp_zmp, glide_zmp, shortened_dsp
-from eventwalk.planning.orbital_energy import GlideReference, glide_foothold, replan_next_foothold
+from eventwalk.planning.orbital_energy import (
+    GlideReference,
+    blend_weight,
+    glide_foothold,
+    replan_next_foothold,
+)
 from eventwalk.planning.pattern import PatternSample
 from eventwalk.records import FloatArray
 
@@ -144,7 +152,11 @@ class Glide(Phase):
                 cfg.events.energy_k,
             )
             if out is not None:
-                st.foot[i], st.foot_vel[i] = out
+                # blended in from the planned foothold (no velocity step at the start)
+                dev = out[0] - float(st.foot_planned[i])
+                w, w_rate = blend_weight(ctx.glide_s, cfg.events.glide_blend_time)
+                st.foot[i] = float(st.foot_planned[i]) + w * dev
+                st.foot_vel[i] = w * out[1] + w_rate * dev
         st.foot[2] = float(sample.foot(st.swing)[0][2])  # held vertically
         # the load shifts towards the swing foot as in a DSP: the force control lowers it
         share_swing = min(ctx.glide_s / max(cfg.gait.t_dsp, dt), 1.0)

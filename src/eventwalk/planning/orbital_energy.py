@@ -112,6 +112,20 @@ def glide_foothold(
     return pos, vel
 
 
+def blend_weight(t: float, t_blend: float) -> tuple[float, float]:
+    """Weight ``s(t)`` and rate ``ds/dt`` of the blend into eq. (8) at the glide start.
+
+    ``s = 3 u^2 - 2 u^3`` with ``u = t / t_blend`` clipped to [0, 1]: ``s(0) = 0`` and
+    ``s'(0) = 0``, so the swing foot, at rest at the end of its planned swing, starts the
+    eq. (8) motion (at the CoG's speed) without a velocity step. ``t_blend = 0`` is the
+    paper's rule unblended (``s = 1``).
+    """
+    if t_blend <= 0.0 or t >= t_blend:
+        return 1.0, 0.0
+    u = max(t, 0.0) / t_blend
+    return u * u * (3.0 - 2.0 * u), 6.0 * u * (1.0 - u) / t_blend
+
+
 def replan_next_foothold(
     ref: GlideReference,
     x_next: float,
