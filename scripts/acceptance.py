@@ -15,10 +15,14 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from eventwalk.config import MODES, GaitConfig, RunConfig
+from eventwalk.experiments.scenarios import PLATFORM_CONFIG
 from eventwalk.experiments.walk import run_walk
 from eventwalk.sim.terrain import flat, obstacle, platform
 
 GAITS = {"default": (0.3, 0.8), "fast": (0.4, 0.6)}
+OBSTACLE_SCAN = (0.03, 0.04, 0.05, 0.055, 0.06, 0.065, 0.07)
+"""Platform heights of the obstacle scenario that are run (the reproduction uses
+:data:`~eventwalk.experiments.scenarios.OBSTACLE_PLATFORM_HEIGHT`)."""
 
 
 def flat_run(mode: str, gait: str, steps: int) -> dict[str, Any]:
@@ -29,9 +33,10 @@ def flat_run(mode: str, gait: str, steps: int) -> dict[str, Any]:
 
 
 def drop_run(mode: str, terrain: str, height: float) -> dict[str, Any]:
+    """The reproduction's walk (:data:`PLATFORM_CONFIG`, 9 steps) on a drop or the obstacle."""
     t = platform(height) if terrain == "platform" else obstacle(height)
-    g = dataclasses.replace(GaitConfig(), n_steps=10)
-    r, _ = run_walk(RunConfig(mode=mode, gait=g), t, keep_log=False)
+    cfg = dataclasses.replace(PLATFORM_CONFIG, mode=mode)
+    r, _ = run_walk(cfg, t, keep_log=False)
     return {"mode": mode, "terrain": terrain, "height": height, **r.to_dict()}
 
 
@@ -43,7 +48,7 @@ def main() -> None:
     args = ap.parse_args()
     flat_jobs = [(m, g, args.steps) for g in GAITS for m in MODES]
     drop_jobs = [(m, "platform", h) for h in (0.02, 0.08) for m in MODES]
-    drop_jobs += [(m, "obstacle", 0.03) for m in MODES]
+    drop_jobs += [(m, "obstacle", h) for h in OBSTACLE_SCAN for m in MODES]
     with ProcessPoolExecutor(args.workers) as ex:
         flats = list(ex.map(flat_run, *zip(*flat_jobs, strict=True)))
         drops = list(ex.map(drop_run, *zip(*drop_jobs, strict=True)))
@@ -61,7 +66,7 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|")
     for r in drops:
         late = [f"{e['step']}:{e['glide_s']:.3f}" for e in r["events"] if e["kind"] == "late"]
-        print(f"| {r['terrain']} | {r['height'] * 100:.0f} cm | {r['mode']} | {r['fell']} | "
+        print(f"| {r['terrain']} | {r['height'] * 100:.1f} cm | {r['mode']} | {r['fell']} | "
               f"{r['joint_limit']} {r['limited_joints'] or ''} | "
               f"{r['max_abs_pitch_deg']:.2f} deg | {', '.join(late)} |")
     if args.json:

@@ -43,10 +43,15 @@ MIN_STAND_TIME = 2.0
 PLATFORM_CONFIG = RunConfig(gait=dataclasses.replace(GaitConfig(), n_steps=PLATFORM_STEPS))
 """The platform-drop protocol's run configuration (Lola's defaults but the walk length;
 the same as ``eventwalk walk --steps 9``)."""
-OBSTACLE_PLATFORM_HEIGHT = 0.05
-"""Platform height of the obstacle scenario (paper Fig. 10-11) [m]: the drop is above the
-largest one the normal control survives in the paper (3.4 cm), the obstacle (3 cm high,
-:func:`~eventwalk.sim.terrain.obstacle`) lies two steps after the drop."""
+OBSTACLE_PLATFORM_HEIGHT = 0.06
+"""Platform height of the obstacle scenario (paper Fig. 10-11) [m]: a drop the ``impact``
+mode survives alone (Table 1: up to 7.6 cm) but not with the obstacle (2 cm high,
+:func:`~eventwalk.sim.terrain.obstacle`) two steps after it. ``scripts/acceptance.py``
+scans the platform height of this scenario (``docs/results.md``): the paper's outcome
+(``impact`` falls, ``impact+glide`` walks through) holds at 5.5 and 6 cm, not everywhere:
+at 3, 5 and 6.5 cm ``impact`` walks through too, at 4 and 5 cm ``impact+glide`` falls (its
+foot, stopped short by the early contact, lands on the obstacle's edge), at 7 cm both fall;
+``normal`` falls at every height from 3 cm."""
 SCENARIOS = ("platform", "obstacle")
 
 FAILURE_KINDS = ("fall", "joint_limit")
