@@ -1,7 +1,8 @@
 """Wall time of one small real sweep with 1 worker and with N workers, and the speedup.
 
-Run: ``.venv/bin/python benchmarks/bench_sweep.py [--mode normal] [--stop 0.035]
-[--increment 0.005] [--workers 2]``. Each sweep uses a fresh temporary results store, so
+Run: ``.venv/bin/python benchmarks/bench_sweep.py [--mode impact] [--stop 0.075]
+[--increment 0.005] [--workers 2]``: by default 16 heights the mode walks through (walks of
+equal length, so no batch waits on a long walk beside a short fall). Each sweep uses a fresh temporary results store, so
 every run is computed; the protocol's walk (:data:`~eventwalk.experiments.scenarios.
 PLATFORM_CONFIG`). The parallel time includes starting the process pool. Target: a
 speedup of at least 1.7 with 2 workers on 2 idle cores (an even number of heights, so no
@@ -51,10 +52,10 @@ def timed_sweep(
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--mode", default="normal")
+    ap.add_argument("--mode", default="impact")
     ap.add_argument("--start", type=float, default=0.0)
     ap.add_argument("--increment", type=float, default=0.005)
-    ap.add_argument("--stop", type=float, default=0.035)
+    ap.add_argument("--stop", type=float, default=0.075)
     ap.add_argument("--workers", type=int, default=2, help="workers of the parallel sweep")
     args = ap.parse_args()
 

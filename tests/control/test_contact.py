@@ -20,3 +20,11 @@ def test_sole_switch_alone_counts():
     fc = FootContact(cfg, initial=False)
     assert fc.update(0.0, 0.0, 25.0) is True
     assert fc.update(0.0, 5.0, 5.0) is False
+
+
+def test_touching_is_the_undebounced_signal_of_the_last_cycle():
+    fc = FootContact(EventConfig(contact_debounce=3), initial=False)
+    fc.update(100.0, 0.0, 0.0)
+    assert fc.touching is True and fc.state is False
+    fc.update(0.0, 0.0, 0.0)
+    assert fc.touching is False

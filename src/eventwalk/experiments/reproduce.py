@@ -535,7 +535,8 @@ def reproduce(
     edge_steps = () if edge_step is None else (edge_step,)
     obst_steps = tuple(k for k in (edge_step, obstacle_step) if k is not None)
     fig11 = plot_pitch_modes(
-        [(f"platform {fmt_cm(s.obstacle_height)} cm, then a 3 cm obstacle",
+        [(f"platform {fmt_cm(s.obstacle_height)} cm, then a "
+          f"{fmt_cm(DEFAULT_OBSTACLE_HEIGHT)} cm obstacle",
           pick("obstacle", s.obstacle_height))],
         out / "fig11_pitch_obstacle.png",
         edge_step=edge_step,
