@@ -33,6 +33,17 @@ def test_a_short_walk_on_flat_ground_does_not_fall(mode: str) -> None:
     )
 
 
+def test_fast_gait_on_flat_ground_starts_no_glide() -> None:
+    # 0.4 m / 0.6 s: without the swing height feedback the swing feet met the ground
+    # 20-40 ms late and every step glided (ZMP RMS 5.6 cm); on flat ground no step is late
+    gait = dataclasses.replace(SHORT, n_steps=5, step_length=0.4, step_time=0.6)
+    result, log = run_walk(RunConfig(mode="impact+glide", gait=gait), flat())
+    assert not result.fell
+    assert all(e["glide_s"] == 0.0 for e in result.events), result.events
+    assert log is not None and "glide" not in log.phases
+    assert result.zmp_rms_x_m < 0.015 and result.zmp_rms_y_m < 0.015
+
+
 def test_a_platform_drop_glides_in_impact_glide_mode() -> None:
     cfg = RunConfig(mode="impact+glide", gait=dataclasses.replace(SHORT, n_steps=4))
     result, log = run_walk(cfg, platform(0.03), keep_log=True)
