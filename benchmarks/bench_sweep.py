@@ -2,11 +2,12 @@
 
 Run: ``.venv/bin/python benchmarks/bench_sweep.py [--mode impact] [--stop 0.075]
 [--increment 0.005] [--workers 2]``: by default 16 heights the mode walks through (walks of
-equal length, so no batch waits on a long walk beside a short fall). Each sweep uses a fresh temporary results store, so
-every run is computed; the protocol's walk (:data:`~eventwalk.experiments.scenarios.
-PLATFORM_CONFIG`). The parallel time includes starting the process pool. Target: a
-speedup of at least 1.7 with 2 workers on 2 idle cores (an even number of heights, so no
-batch runs a single height). It prints, it does not assert.
+equal length, so no batch waits on a long walk beside a short fall). Each sweep uses a
+fresh temporary results store, so every run is computed; the walk is the protocol's
+(:data:`~eventwalk.experiments.scenarios.PLATFORM_CONFIG`). The parallel time includes
+starting the process pool. Target: a speedup of at least 1.7 with 2 workers on 2 idle
+cores (an even number of heights, so no batch runs a single height). It prints, it does
+not assert.
 """
 
 from __future__ import annotations
