@@ -12,9 +12,9 @@ from __future__ import annotations
 import concurrent.futures as cf
 import multiprocessing
 from collections.abc import Callable, Iterable, Iterator
-from types import TracebackType
 from typing import Any, Protocol, TypeVar
 
+from eventwalk.closing import Closing
 from eventwalk.config import ConfigError
 
 T = TypeVar("T")
@@ -40,23 +40,7 @@ class Executor(Protocol):
     def close(self) -> None: ...
 
 
-class _ContextManager:
-    def close(self) -> None:
-        pass
-
-    def __enter__(self: Any) -> Any:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
-
-
-class SerialExecutor(_ContextManager):
+class SerialExecutor(Closing):
     """Runs every item in this process, one after the other, in item order."""
 
     workers = 1
@@ -66,7 +50,7 @@ class SerialExecutor(_ContextManager):
             yield item, fn(item)
 
 
-class LocalExecutor(_ContextManager):
+class LocalExecutor(Closing):
     """A local process pool (``spawn`` context) of ``workers`` processes.
 
     The pool starts on first use and is kept for later calls (a sweep calls
@@ -142,7 +126,7 @@ def _ray_call(fn: Callable[[Any], Any], item: Any) -> Any:
     return fn(item)
 
 
-class RayExecutor(_ContextManager):
+class RayExecutor(Closing):
     """Runs on a Ray cluster (``address``; ``None`` starts a local one), ``workers`` at once.
 
     The cluster's workers must be able to import ``eventwalk`` (installed on every node).

@@ -17,10 +17,10 @@ import math
 import sqlite3
 from collections.abc import Iterator, Mapping
 from pathlib import Path
-from types import TracebackType
 from typing import Any
 
 import eventwalk
+from eventwalk.closing import Closing
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS runs (
@@ -80,7 +80,7 @@ def _opt_bool(v: Any) -> int | None:
     return None if v is None else int(bool(v))
 
 
-class RunStore:
+class RunStore(Closing):
     """Finished runs in a SQLite file (created with its parent directory if missing)."""
 
     def __init__(self, path: str | Path) -> None:
@@ -138,14 +138,3 @@ class RunStore:
 
     def close(self) -> None:
         self._db.close()
-
-    def __enter__(self) -> RunStore:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()

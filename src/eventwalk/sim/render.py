@@ -18,10 +18,11 @@ _USER_GL = os.environ.get("MUJOCO_GL")
 os.environ.setdefault("MUJOCO_GL", "egl")  # effective only if mujoco is not imported yet
 
 from pathlib import Path  # noqa: E402
-from types import TracebackType  # noqa: E402
 from typing import Any  # noqa: E402
 
 import mujoco  # noqa: E402
+
+from eventwalk.closing import Closing  # noqa: E402
 
 INSTALL_HINT = "install Debian's libegl1 libegl-mesa0 libgl1-mesa-dri"
 
@@ -84,7 +85,7 @@ def tracking_camera(
     return cam
 
 
-class VideoRecorder:
+class VideoRecorder(Closing):
     """Writes an MP4 of the simulation, one frame per ``1/fps`` of simulated time.
 
     Args:
@@ -165,14 +166,3 @@ class VideoRecorder:
             self._writer.close()
         finally:
             self._renderer.close()
-
-    def __enter__(self) -> VideoRecorder:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()

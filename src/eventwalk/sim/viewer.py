@@ -32,10 +32,11 @@ from __future__ import annotations
 import os
 import sys
 import time
-from types import TracebackType
 from typing import TYPE_CHECKING, Any
 
 import mujoco
+
+from eventwalk.closing import Closing
 
 if TYPE_CHECKING:
     from eventwalk.sim.simulator import Simulator
@@ -80,7 +81,7 @@ def _launch_web(port: int, title: str) -> Any:
     return launch_web.launch(config)
 
 
-class LiveView:
+class LiveView(Closing):
     """A live view of a running simulation, paced to ``speed`` times real time.
 
     Args:
@@ -161,17 +162,6 @@ class LiveView:
             handle, self._handle = self._handle, None
             self._running = False
             handle.close()
-
-    def __enter__(self) -> LiveView:
-        return self
-
-    def __exit__(
-        self,
-        exc_type: type[BaseException] | None,
-        exc: BaseException | None,
-        tb: TracebackType | None,
-    ) -> None:
-        self.close()
 
 
 class SimViewer:
