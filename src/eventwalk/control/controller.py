@@ -386,13 +386,12 @@ class WalkingController:
             feet_xy={"l": fl[:2], "r": fr[:2]},
             meas=meas,
         )
-        if lower:
-            assert sw is not None
-            lowered = self.descent.foot_offset(sw)
+        dz_l, dz_r = offsets.dz_left, offsets.dz_right
+        if lower:  # the glide's lowering of the swing foot
             if sw == "l":
-                offsets = replace(offsets, dz_left=offsets.dz_left + lowered)
+                dz_l += self.descent.foot_offset("l")
             else:
-                offsets = replace(offsets, dz_right=offsets.dz_right + lowered)
+                dz_r += self.descent.foot_offset("r")
         # the swing foot's height from the encoders (SwingHeightFeedback), in the SSP
         hl, hr = self.swing_height.update(
             sw if cmd.phase == "SSP" else None,
@@ -401,10 +400,8 @@ class WalkingController:
             touching=sw is not None
             and (self.contacts.left if sw == "l" else self.contacts.right).touching,
         )
-        if hl != 0.0 or hr != 0.0:
-            offsets = replace(
-                offsets, dz_left=offsets.dz_left + hl, dz_right=offsets.dz_right + hr
-            )
+        if lower or hl != 0.0 or hr != 0.0:
+            offsets = replace(offsets, dz_left=dz_l + hl, dz_right=dz_r + hr)
         body_dz = self.descent.body_offset(float(cmd.cog_pos[2]))
         if body_dz != 0.0:
             cog = cmd.cog_pos.copy()
