@@ -4,21 +4,20 @@ The controller sees only :class:`SensorRecord` (what Lola's sensors give) and an
 :class:`CommandRecord` (joint position commands). Nothing else crosses the boundary, so the
 same controller can drive MuJoCo, a log replay or a real robot.
 
-Joint vectors follow :data:`eventwalk.robot.params.JOINT_NAMES`.
+Joint vectors follow :data:`eventwalk.robot.params.JOINT_NAMES`. The records are immutable
+named tuples (built by their constructors; cheap enough for the 1 kHz loop).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
-import numpy as np
-from numpy.typing import NDArray
+from eventwalk.types import FloatArray
 
-FloatArray = NDArray[np.float64]
+__all__ = ["CommandRecord", "FloatArray", "SensorRecord", "Wrench"]
 
 
-@dataclass(frozen=True, slots=True)
-class Wrench:
+class Wrench(NamedTuple):
     """A 6-axis F/T reading in the sensor's own frame (aligned with the foot).
 
     ``force`` is the force the foot (and through it the ground) exerts on the leg above the
@@ -31,8 +30,7 @@ class Wrench:
     torque: FloatArray
 
 
-@dataclass(frozen=True, slots=True)
-class SensorRecord:
+class SensorRecord(NamedTuple):
     """One control cycle's sensor readings.
 
     Attributes:
@@ -59,8 +57,7 @@ class SensorRecord:
     sole_right: FloatArray
 
 
-@dataclass(frozen=True, slots=True)
-class CommandRecord:
+class CommandRecord(NamedTuple):
     """Joint commands for the servos, order of ``JOINT_NAMES``.
 
     ``q_des`` are the position commands [rad]; ``qd_des`` the velocity feedforward of the

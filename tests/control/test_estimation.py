@@ -13,8 +13,10 @@ from numpy.typing import ArrayLike
 from eventwalk.control import ik
 from eventwalk.control.estimation import (
     StateEstimator,
-    compensate_foot_mass,
+    WorldWrench,
+    compensate_foot_weight,
     foot_cop,
+    world_wrench,
     zmp_from_wrenches,
 )
 from eventwalk.control.kinematics import matrix_to_quat, rot_y, rpy_to_matrix
@@ -24,6 +26,14 @@ from eventwalk.robot.params import JOINT_NAMES, RobotParams
 
 P = RobotParams()
 I3 = np.eye(3)
+
+def forward_feet(
+    q: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`ik.forward_feet` as arrays ``(p_left, R_left, p_right, R_right)``."""
+    pl, rl, pr, rr = ik.forward_feet(P, q, body_pos, body_rot)
+    return np.array(pl), np.reshape(rl, (3, 3)), np.array(pr), np.reshape(rr, (3, 3))
+
 
 
 def W(f: ArrayLike, t: ArrayLike) -> Wrench:
@@ -94,17 +104,17 @@ def test_foot_mass_compensation() -> None:
     ps, com, m, g = np.array([0.1, 0.2, 0.05]), np.array([0.12, 0.19, 0.03]), 2.0, 9.81
     weight = np.array([0, 0, -m * g])
     hang = W(rot.T @ weight, rot.T @ np.cross(com - ps, weight))  # a hanging foot's reading
-    out = compensate_foot_mass(hang, ps, rot, m, com, g)
-    np.testing.assert_allclose(out.force, 0.0, atol=1e-12)
-    np.testing.assert_allclose(out.torque, 0.0, atol=1e-12)
+    out = compensate_foot_weight(world_wrench(rot, hang), tuple(ps[:2]), tuple(com[:2]), m * g)
+    np.testing.assert_allclose(out, 0.0, atol=1e-12)
     # standing: the reading is the ground wrench less the foot's weight
     grf_f, c = np.array([10.0, -5.0, 400.0]), np.array([0.14, 0.18, 0.0])
     grf_t = np.cross(c - ps, grf_f)
     reading = W(rot.T @ (grf_f + weight), rot.T @ (grf_t + np.cross(com - ps, weight)))
-    out = compensate_foot_mass(reading, ps, rot, m, com, g)
-    np.testing.assert_allclose(rot @ out.force, grf_f, atol=1e-12)
-    np.testing.assert_allclose(rot @ out.torque, grf_t, atol=1e-12)
-    cop, _ = foot_cop(ps, rot, out, 0.0)
+    out = compensate_foot_weight(world_wrench(rot, reading), tuple(ps[:2]), tuple(com[:2]), m * g)
+    np.testing.assert_allclose(out, WorldWrench(*grf_f, *grf_t[:2]), atol=1e-12)
+    # the compensated world wrench's CoP is the ground force's point
+    d = ps[2]
+    cop = (ps[0] + (-out.ty - out.fx * d) / out.fz, ps[1] + (out.tx - out.fy * d) / out.fz)
     np.testing.assert_allclose(cop, c[:2], atol=1e-12)
 
 
@@ -138,17 +148,17 @@ def test_base_anchored_at_the_stance_foot(estimator: StateEstimator) -> None:
     q = walking_q()
     rot = rpy_to_matrix(0.04, -0.07, 0.6)
     base = np.array([1.2, -0.4, 0.93])
-    pl, rl, pr, rr = ik.forward_feet(P, q, base, rot)
+    pl, rl, pr, rr = forward_feet(q, base, rot)
     none = W((0, 0, 0), (0, 0, 0))
     rec = record(q, rot, none, none)
     for stance, anchor in (("l", {"l": pl}), ("r", {"r": pr}), ("both", {"l": pl, "r": pr})):
         est = estimator.update(rec, stance, anchor)
         np.testing.assert_allclose(est.base_pos, base, atol=1e-12)
-        np.testing.assert_allclose(est.base_rot, rot, atol=1e-12)
+        np.testing.assert_allclose(np.reshape(est.base_rot, (3, 3)), rot, atol=1e-12)
         np.testing.assert_allclose(est.ankle_left, pl, atol=1e-12)
         np.testing.assert_allclose(est.ankle_right, pr, atol=1e-12)
-        np.testing.assert_allclose(est.foot_rot_left, rl, atol=1e-12)
-        np.testing.assert_allclose(est.foot_rot_right, rr, atol=1e-12)
+        np.testing.assert_allclose(np.reshape(est.foot_rot_left, (3, 3)), rl, atol=1e-12)
+        np.testing.assert_allclose(np.reshape(est.foot_rot_right, (3, 3)), rr, atol=1e-12)
         drop = P.ankle_height - P.ft_sensor_height
         np.testing.assert_allclose(est.ft_left, pl - drop * rl[:, 2], atol=1e-12)
         assert est.roll_deg == pytest.approx(math.degrees(0.04))
@@ -184,7 +194,7 @@ def test_zmp_of_a_synthetic_stance_with_foot_weight(estimator: StateEstimator) -
     """Readings built like the real sensor's (ground wrench minus the foot's weight)."""
     _, _, q = standing_pose(P, knee=0.3)
     rot = I3
-    pl, _, pr, _ = ik.forward_feet(P, q, np.zeros(3), rot)
+    pl, _, pr, _ = forward_feet(q, np.zeros(3), rot)
     anchors = {"l": np.array([0.0, 0.095, P.ankle_height]), "r": np.array([0.0, -0.095, 0.09])}
     drop = P.ankle_height - P.ft_sensor_height
     est0 = estimator.update(record(q, rot, W((0, 0, 0), (0, 0, 0)), W((0, 0, 0), (0, 0, 0))),

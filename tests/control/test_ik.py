@@ -18,6 +18,14 @@ P = RobotParams()
 IDX = {n: i for i, n in enumerate(JOINT_NAMES)}
 LEG6 = LEG_JOINTS[:6]
 
+def forward_feet(
+    q: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`ik.forward_feet` as arrays ``(p_left, R_left, p_right, R_right)``."""
+    pl, rl, pr, rr = ik.forward_feet(P, q, body_pos, body_rot)
+    return np.array(pl), np.reshape(rl, (3, 3)), np.array(pr), np.reshape(rr, (3, 3))
+
+
 
 def random_q(rng: np.random.Generator, margin: float = 0.02) -> np.ndarray:
     """Legs and pelvis uniform inside the software ranges, rest the default pose."""
@@ -37,11 +45,11 @@ def test_reachable_targets_are_met_exactly() -> None:
     for _ in range(300):
         q = random_q(rng)
         bp, br = random_base(rng)
-        targets = ik.forward_feet(P, q, bp, br)
+        targets = forward_feet(q, bp, br)
         res = ik.solve(P, bp, br, *targets, q_upper=q)
         assert res.reachable and not res.limited and res.limited_joints == ()
         assert res.q.shape == (24,)
-        for got, want in zip(ik.forward_feet(P, res.q, bp, br), targets, strict=True):
+        for got, want in zip(forward_feet(res.q, bp, br), targets, strict=True):
             np.testing.assert_allclose(got, want, atol=1e-9)
         np.testing.assert_allclose(res.q, q, atol=1e-9)  # the unique in-range solution
 
@@ -87,7 +95,7 @@ def test_target_beyond_reach_is_clipped_at_the_knee_limit_and_flagged() -> None:
     knee_lo = P.software_range("l_knee")[0]
     assert res.q[IDX["l_knee"]] == pytest.approx(knee_lo)
     # the ankle sits on the hip -> target line at the longest reachable distance
-    pl, rl, pr, _ = ik.forward_feet(P, res.q, np.zeros(3), np.eye(3))
+    pl, rl, pr, _ = forward_feet(res.q, np.zeros(3), np.eye(3))
     hip = np.array([0.0, hs, -P.pelvis_to_hip])
     l1, l2 = P.thigh_length, P.shank_length
     reach = math.sqrt(l1 * l1 + l2 * l2 + 2 * l1 * l2 * math.cos(knee_lo))
@@ -129,7 +137,7 @@ def test_upper_joints_toes_and_pelvis_enter_as_given() -> None:
     rng = np.random.default_rng(3)
     q = random_q(rng)
     bp, br = random_base(rng)
-    targets = ik.forward_feet(P, q, bp, br)
+    targets = forward_feet(q, bp, br)
     upper = {"pelvis_yaw": q[0], "pelvis_roll": q[1], "head_pan": 0.5, "r_elbow": -1.0}
     res = ik.solve(P, bp, br, *targets, q_upper=upper, toe_left=-0.3, toe_right=0.1)
     assert not res.limited
@@ -138,7 +146,7 @@ def test_upper_joints_toes_and_pelvis_enter_as_given() -> None:
     np.testing.assert_allclose(
         res.q[IDX["l_shoulder_roll"]], ik.RELAXED_ARM_POSE["l_shoulder_roll"]
     )
-    for got, want in zip(ik.forward_feet(P, res.q, bp, br), targets, strict=True):
+    for got, want in zip(forward_feet(res.q, bp, br), targets, strict=True):
         np.testing.assert_allclose(got, want, atol=1e-9)
     # the default pelvis/arm/head pose lies inside the software ranges
     d = ik.default_q(P)
@@ -155,7 +163,7 @@ def test_upper_joint_beyond_range_is_flagged_and_bad_names_rejected() -> None:
     assert res.limited_joints == ("pelvis_roll", "l_toe")
     assert res.q[IDX["pelvis_roll"]] == pytest.approx(P.software_range("pelvis_roll")[1])
     # the legs still reach with the clipped pelvis roll
-    pl, _, pr, _ = ik.forward_feet(P, res.q, np.zeros(3), np.eye(3))
+    pl, _, pr, _ = forward_feet(res.q, np.zeros(3), np.eye(3))
     np.testing.assert_allclose(pl, feet[0], atol=1e-9)
     np.testing.assert_allclose(pr, feet[2], atol=1e-9)
     with pytest.raises(ValueError, match="l_knee"):
@@ -173,7 +181,7 @@ def test_round_trip_through_the_mujoco_model() -> None:
     for _ in range(100):
         bp, br = random_base(rng)
         q = random_q(rng)
-        targets = ik.forward_feet(P, q, bp, br)
+        targets = forward_feet(q, bp, br)
         res = ik.solve(P, bp, br, *targets, q_upper=q)
         assert res.reachable and not res.limited
         data.qpos[:3] = bp
@@ -203,7 +211,7 @@ def test_round_trip_through_the_mujoco_model() -> None:
 
 def test_standing_pose_of_the_model_puts_the_soles_on_the_ground() -> None:
     bp, bq, q = standing_pose(P, knee=0.3)
-    pl, rl, pr, rr = ik.forward_feet(P, q, bp, np.eye(3))
+    pl, rl, pr, rr = forward_feet(q, bp, np.eye(3))
     for p_a, r_a in ((pl, rl), (pr, rr)):
         assert p_a[2] == pytest.approx(P.ankle_height, abs=1e-12)
         assert p_a[0] == pytest.approx(0.0, abs=1e-12)

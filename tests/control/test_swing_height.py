@@ -5,6 +5,7 @@ import pytest
 
 from eventwalk.config import ConfigError, ControlConfig
 from eventwalk.control.swing_height import SwingHeightFeedback
+from eventwalk.types import Side
 
 DT = 0.001
 
@@ -20,7 +21,7 @@ def test_a_swing_foot_too_high_is_lowered_by_the_integrated_error():
     # the encoders put the left (swing) foot 3 mm above the stance foot's level
     measured = (left + [0.0, 0.0, 0.003], right)
     for _ in range(10):
-        dz_l, dz_r = fb.update("l", measured, (left, right))
+        dz_l, dz_r = fb.update(Side.LEFT, measured, (left, right))
     # e = 3 mm - 0 - 1 mm clearance = 2 mm, du = -K e dt per cycle
     assert dz_l == pytest.approx(-10 * 20.0 * 0.002 * DT)
     assert dz_r == 0.0
@@ -33,7 +34,7 @@ def test_no_correction_when_the_foot_is_at_its_planned_height_plus_clearance():
     # the stance foot sunk 0.6 mm into the ground: heights count relative to it
     measured = (left + [0.0, 0.0, 0.0004], right + [0.0, 0.0, -0.0006])
     for _ in range(50):
-        dz = fb.update("l", measured, (left, right))
+        dz = fb.update(Side.LEFT, measured, (left, right))
     assert dz == pytest.approx((0.0, 0.0), abs=1e-12)
 
 
@@ -43,19 +44,19 @@ def test_the_correction_is_released_after_the_ssp():
     left, right = _planned()
     measured = (left + [0.0, 0.0, 0.005], right)
     for _ in range(100):
-        fb.update("l", measured, (left, right))
-    held = fb.dz["l"]
+        fb.update(Side.LEFT, measured, (left, right))
+    held = fb.dz[Side.LEFT]
     assert held < 0.0
     for _ in range(100):  # DSP: 100 ms = 5 time constants
         fb.update(None, measured, (left, right))
-    assert held * 0.01 < fb.dz["l"] < 0.0  # decays geometrically towards zero
-    assert fb.dz["l"] == pytest.approx(held * (1 - DT / 0.02) ** 100)
+    assert held * 0.01 < fb.dz[Side.LEFT] < 0.0  # decays geometrically towards zero
+    assert fb.dz[Side.LEFT] == pytest.approx(held * (1 - DT / 0.02) ** 100)
 
 
 def test_gain_zero_switches_it_off():
     fb = SwingHeightFeedback(ControlConfig(swing_height_gain=0.0), DT)
     left, right = _planned()
-    assert fb.update("l", (left + 0.01, right), (left, right)) == (0.0, 0.0)
+    assert fb.update(Side.LEFT, (left + 0.01, right), (left, right)) == (0.0, 0.0)
 
 
 def test_config_ranges():
@@ -70,8 +71,8 @@ def test_a_blocked_swing_foot_does_not_wind_up():
     # the encoders say the foot is 5 cm too high (a tilted robot, its foot on the ground)
     measured = (left + [0.0, 0.0, 0.05], right)
     for _ in range(20):
-        fb.update("l", measured, (left, right), touching=True)
-    assert fb.dz["l"] == 0.0  # held while touching
+        fb.update(Side.LEFT, measured, (left, right), touching=True)
+    assert fb.dz[Side.LEFT] == 0.0  # held while touching
     for _ in range(1000):
-        fb.update("l", measured, (left, right))
-    assert fb.dz["l"] == pytest.approx(-0.004)  # bounded
+        fb.update(Side.LEFT, measured, (left, right))
+    assert fb.dz[Side.LEFT] == pytest.approx(-0.004)  # bounded

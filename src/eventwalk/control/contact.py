@@ -9,10 +9,20 @@ where the ground is.
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 import numpy as np
 
 from eventwalk.config import EventConfig
-from eventwalk.records import FloatArray, SensorRecord
+from eventwalk.records import SensorRecord
+from eventwalk.types import FloatArray, Side
+
+
+class Contact(NamedTuple):
+    """Both feet's contact this cycle: debounced (``state``) and raw (``touching``)."""
+
+    state: dict[Side, bool]
+    touching: dict[Side, bool]
 
 
 class FootContact:
@@ -51,13 +61,15 @@ class ContactDetector:
         self.left = FootContact(cfg)
         self.right = FootContact(cfg)
 
-    def update(self, s: SensorRecord) -> dict[str, bool]:
+    def update(self, s: SensorRecord) -> Contact:
         hl, tl = _pair(s.sole_left)
         hr, tr = _pair(s.sole_right)
-        return {
-            "l": self.left.update(float(s.ft_left.force[2]), hl, tl),
-            "r": self.right.update(float(s.ft_right.force[2]), hr, tr),
-        }
+        left = self.left.update(float(s.ft_left.force[2]), hl, tl)
+        right = self.right.update(float(s.ft_right.force[2]), hr, tr)
+        return Contact(
+            {Side.LEFT: left, Side.RIGHT: right},
+            {Side.LEFT: self.left.touching, Side.RIGHT: self.right.touching},
+        )
 
 
 def _pair(a: FloatArray) -> tuple[float, float]:

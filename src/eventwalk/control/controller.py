@@ -1,12 +1,22 @@
 """The walking controller: sensors in, joint position commands out (paper Fig. 2).
 
-One control cycle (1 ms), as data flows::
+One control cycle (1 ms) is a fixed list of stages, each taking and returning small typed
+records (the cycle's state between cycles is the controller's, assigned only in
+:meth:`WalkingController.step`)::
 
-    SensorRecord -> contact detection -> state machine (DSP/SSP/impact/glide)
-                 -> pattern sample (replanned once per step) -> phase command
-                 -> estimation (IMU, kinematics, F/T -> ZMP, CoG)
-                 -> stabilizer (inclination control, load split, foot admittance)
-                 -> inverse kinematics -> CommandRecord
+    SensorRecord -> contact            Contact         debounced contact per foot
+                 -> phase machine      Command         DSP/SSP/impact/glide (pattern sample)
+                 -> fold offsets                       a touchdown moved the plan to the foot
+                 -> estimation         Estimate        IMU, kinematics, F/T -> ZMP, CoM
+                 -> swing lowering     SwingLowering   the glide's force-controlled descent
+                 -> stabilizer         FootOffsets     inclination, load split, admittance
+                 -> foot heights       FootOffsets     + descent and swing-height feedback
+                 -> body lowering      Command         the glide's share of the descent
+                 -> leg targets        LegTargets      body and ankle poses
+                 -> leg IK             IKResult        closed form, toe-off
+                 -> CoM matching       ComMatch        the body position's CoM correction
+                 -> feedforward        FloatArray      nominal joint velocity
+                 -> CommandRecord, Telemetry
 
 The controller never touches a simulator: it reads :class:`~eventwalk.records.SensorRecord`
 and answers with :class:`~eventwalk.records.CommandRecord`. It uses MuJoCo only as a
@@ -16,56 +26,71 @@ kinematics library on its own copy of the robot model (inside the estimator).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import numpy as np
 
 from eventwalk.config import RunConfig
 from eventwalk.control import ik
-from eventwalk.control.contact import ContactDetector
-from eventwalk.control.estimation import Estimate, EstimateParts, StateEstimator
-from eventwalk.control.kinematics import rpy_to_matrix, rpy_to_rows
+from eventwalk.control.contact import Contact, ContactDetector
+from eventwalk.control.estimation import Estimate, StateEstimator
+from eventwalk.control.kinematics import Rows9, rpy_to_matrix, rpy_to_rows
 from eventwalk.control.lumping import lump_three_mass
-from eventwalk.control.stabilizer import FootMeasurement, FootOffsets, Stabilizer
+from eventwalk.control.stabilizer import FootOffsets, FootTask, Inclination, Stabilizer
 from eventwalk.control.swing_descent import SwingDescent
 from eventwalk.control.swing_height import SwingHeightFeedback
-from eventwalk.phases.base import Command, StepEvent
+from eventwalk.phases.base import Command, PhaseFeedback, StepEvent
 from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
 from eventwalk.planning.footsteps import plan_straight
 from eventwalk.planning.pattern import PatternGenerator
-from eventwalk.records import CommandRecord, FloatArray, SensorRecord
+from eventwalk.records import CommandRecord, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
+from eventwalk.types import SIDES, FloatArray, PhaseName, Side
 
+Vec3 = tuple[float, float, float]
+XY = tuple[float, float]
 _EYE = np.eye(3)
-_EYE9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
-_QUAT_ID = np.array([1.0, 0.0, 0.0, 0.0])
-_QUAT_ID4 = (1.0, 0.0, 0.0, 0.0)
-Vec = tuple[float, float, float]
+_EYE9: Rows9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
+_QUAT_ID = (1.0, 0.0, 0.0, 0.0)
 TOE_OFF_MARGIN = math.radians(3.0)
 """Toe-off keeps a trailing swing foot's ankle pitch this far inside its software range."""
 REACH_MARGIN = math.radians(6.0)
 """A gliding swing foot is not lowered further once its knee is this close to straight."""
-_KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in ("l", "r")}
 TOE_OFF_MAX = math.radians(40.0)
 """Largest toe-off pitch (inside the toe joint's software range)."""
 TOE_OFF_ITERATIONS = 4
-_ANKLE_PITCH = {s: JOINT_NAMES.index(f"{s}_ankle_pitch") for s in ("l", "r")}
 COM_CORRECTION_GAIN = 0.5
 """Share of the whole-body CoM error corrected per cycle by the IK's body position."""
+_KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in SIDES}
+_ANKLE_PITCH = {s: JOINT_NAMES.index(f"{s}_ankle_pitch") for s in SIDES}
 
 
-@dataclass(frozen=True, slots=True)
-class Telemetry:
-    """What the controller logs each cycle (world frame, SI units)."""
+class Telemetry(NamedTuple):
+    """What the controller logs each cycle (world frame, SI units; points are tuples).
+
+    Attributes:
+        t, phase, step: the cycle's time, phase and step.
+        zmp_ref, zmp: the commanded ZMP and the one measured by the F/T sensors (x, y).
+        cog_ref, cog: the three-mass model's CoM of the command and the estimated CoM.
+        pitch_deg, roll_deg: the upper body's inclination (IMU).
+        contact_left, contact_right: the debounced contact.
+        fz_left, fz_right: the feet's measured normal forces [N].
+        joint_limit: the IK clipped a joint this cycle.
+        cop_left, cop_right: each foot's measured centre of pressure (x, y; NaN unloaded).
+        foot_ref_left, foot_ref_right: the commanded ground points under the ankles, the
+            stabilizer's vertical offsets included (x, y, z).
+        foot_left, foot_right: the ground points under the ankles by the kinematics from
+            the supporting foot (x, y, z).
+    """
 
     t: float
-    phase: str
+    phase: PhaseName
     step: int
-    zmp_ref: FloatArray
-    zmp: FloatArray
-    cog_ref: FloatArray
-    cog: FloatArray
+    zmp_ref: XY
+    zmp: XY
+    cog_ref: Vec3
+    cog: Vec3
     pitch_deg: float
     roll_deg: float
     contact_left: bool
@@ -73,26 +98,37 @@ class Telemetry:
     fz_left: float
     fz_right: float
     joint_limit: bool
+    cop_left: XY
+    cop_right: XY
+    foot_ref_left: Vec3
+    foot_ref_right: Vec3
+    foot_left: Vec3
+    foot_right: Vec3
 
 
-# fast construction of the per-cycle frozen records (every field set, as their __init__ does)
-_new = object.__new__
-assert Telemetry.__slots__ == (
-    "t", "phase", "step", "zmp_ref", "zmp", "cog_ref", "cog", "pitch_deg", "roll_deg",
-    "contact_left", "contact_right", "fz_left", "fz_right", "joint_limit",
-)  # fmt: skip
-_TEL_SET = tuple(getattr(Telemetry, f).__set__ for f in Telemetry.__slots__)
-assert FootMeasurement.__slots__ == ("fz", "cop")
-_set_meas_fz, _set_meas_cop = (getattr(FootMeasurement, f).__set__ for f in ("fz", "cop"))
-assert CommandRecord.__slots__ == ("q_des", "qd_des")
-_set_q_des, _set_qd_des = (getattr(CommandRecord, f).__set__ for f in ("q_des", "qd_des"))
+class SwingLowering(NamedTuple):
+    """The glide's force-controlled descent of the swing foot this cycle."""
+
+    side: Side
+    offset: float
+    """The foot's vertical offset [m] (<= 0)."""
 
 
-def _measurement(fz: float, cop: FloatArray) -> FootMeasurement:
-    m = _new(FootMeasurement)
-    _set_meas_fz(m, fz)
-    _set_meas_cop(m, cop)
-    return m
+class LegTargets(NamedTuple):
+    """The IK's task: the upper body's position and the ankles' poses (world frame)."""
+
+    body: Vec3
+    ankle_left: Vec3
+    rot_left: Rows9
+    ankle_right: Vec3
+    rot_right: Rows9
+
+
+class ComMatch(NamedTuple):
+    """The three-mass model's CoM of the command and the updated body-position correction."""
+
+    model_com: Vec3
+    correction: Vec3
 
 
 class WalkingController:
@@ -106,35 +142,26 @@ class WalkingController:
 
     def __init__(self, cfg: RunConfig, ground_z: float = 0.0) -> None:
         self.cfg = cfg
-        self.robot = cfg.robot
+        self.robot = p = cfg.robot
         gait = cfg.gait
-        p = self.robot
         self.dt = cfg.sim.control_dt
-        self.ankle = np.array([0.0, 0.0, p.ankle_height])
+        self.ankle = (0.0, 0.0, p.ankle_height)
         half = 0.5 * gait.step_width
         left0 = np.array([0.0, half, ground_z])
         right0 = np.array([0.0, -half, ground_z])
         self.estimator = StateEstimator(p)
-        model = self.estimator.model
         # the three-mass model, lumped in the standing pose: ankles under the hips, the
         # upper-body origin at about the planned height
         body0 = np.array([0.0, 0.0, ground_z + gait.cog_height - 0.05])
-        q_stand = self._standing_q(body0, ground_z)
+        z = ground_z + p.ankle_height
+        q_stand = ik.solve(p, body0, _EYE, (0.0, half, z), _EYE, (0.0, -half, z), _EYE).q
         lumping = lump_three_mass(self.estimator, q_stand, body0, p.ankle_height)
         self.masses = lumping.masses
-        self.body_offset = lumping.body_offset
-        self.foot_mass_offset = np.array([0.0, 0.0, self.masses.foot_height])
-        self.footsteps = plan_straight(gait, left0, right0)
+        self.body_offset: Vec3 = tuple(lumping.body_offset.tolist())
         self.pattern = PatternGenerator(
-            gait, cfg.collocation, self.masses, self.footsteps, left0=left0, right0=right0
-        )
-        self.com_correction = np.zeros(3)
-        self._ankle_lo = p.software_range("r_ankle_pitch")[0]
-        self._qn_prev: FloatArray | None = None
-        self._q_last = q_stand
-        self._knee_lo = p.software_range("l_knee")[0]
-        self._last_body: tuple[float, float, float] = (0.0, 0.0, 0.0)
-        self._qd = np.zeros(len(q_stand))
+            gait, cfg.collocation, self.masses, plan_straight(gait, left0, right0),
+            left0=left0, right0=right0,
+        )  # fmt: skip
         self.pattern.start()
         self.machine = PhaseMachine(cfg, self.pattern)
         self.descent = SwingDescent(cfg.control, cfg.events, self.dt)
@@ -143,80 +170,37 @@ class WalkingController:
         # the swing foot's yield on an early touch is an early-contact response: not in
         # the clock-timed ``normal`` mode, whose swing foot is purely position controlled
         self.stabilizer = Stabilizer(
-            cfg.control, float(model.body_mass.sum()), self.dt, swing_yield=cfg.impact_enabled
-        )
-        self.anchor: dict[str, FloatArray | Vec] = {
-            "l": left0 + self.ankle,
-            "r": right0 + self.ankle,
-        }
+            cfg.control, float(self.estimator.model.body_mass.sum()), self.dt,
+            swing_yield=cfg.impact_enabled,
+        )  # fmt: skip
+        self._ankle_lo = p.software_range("r_ankle_pitch")[0]
+        self._knee_lo = p.software_range("l_knee")[0]
+        # the state carried from one cycle to the next (assigned in ``step`` only)
+        self.com_correction: Vec3 = (0.0, 0.0, 0.0)
         self.joint_limit = False
         self.limited_joints: set[str] = set()
-        self.q_min = np.full(len(q_stand), np.inf)
-        self.q_max = np.full(len(q_stand), -np.inf)
         self.telemetry: Telemetry | None = None
-        self._parts: EstimateParts | None = None
-        self._estimate_rec: Estimate | None = None
-        self._model_com_of: tuple[Command, Vec] | None = None
-        """The last command's three-mass CoM (computed once per cycle)."""
+        self._q_last: FloatArray = q_stand
+        self._qn_prev: FloatArray | None = None
+        self._qd: FloatArray = np.zeros(len(q_stand))
+        self._feedback = PhaseFeedback({}, {s: 0.0 for s in SIDES})
 
-    # ------------------------------------------------------------------ setup
-    def _standing_q(self, body: FloatArray, ground_z: float) -> FloatArray:
-        """Joint angles standing with the ankles under the hips, feet flat on ``ground_z``."""
-        p = self.robot
-        half = 0.5 * self.cfg.gait.step_width
-        z = ground_z + p.ankle_height
-        res = ik.solve(
-            p, body, _EYE, np.array([0.0, half, z]), _EYE, np.array([0.0, -half, z]), _EYE
-        )
-        return res.q
-
-    def model_com(self, cmd: Command) -> FloatArray:
-        """Whole-body centre of mass of the three-mass model for a command (eq. 1's masses)."""
-        return np.array(self._model_com(cmd))
-
-    def _model_com(self, cmd: Command) -> Vec:
-        """:meth:`model_com` in scalar arithmetic (the same operations per axis)."""
-        m = self.masses
-        mb, mf = m.m_body, m.m_foot
-        tot = mb + 2.0 * mf
-        c0, c1, c2 = cmd.cog_pos.tolist()
-        l0, l1, l2 = cmd.foot_left.tolist()
-        r0, r1, r2 = cmd.foot_right.tolist()
-        o0, o1, o2 = self.foot_mass_offset.tolist()
-        return (
-            (mb * c0 + mf * (l0 + o0) + mf * (r0 + o0)) / tot,
-            (mb * c1 + mf * (l1 + o1) + mf * (r1 + o1)) / tot,
-            (mb * c2 + mf * (l2 + o2) + mf * (r2 + o2)) / tot,
-        )
-
-    @property
-    def estimate_parts(self) -> EstimateParts | None:
-        """The last cycle's state estimate as computed (:class:`EstimateParts`; cheaper to
-        read than :attr:`estimate`)."""
-        return self._parts
-
-    @property
-    def estimate(self) -> Estimate | None:
-        """The last cycle's state estimate (the record is built when first asked for)."""
-        est = self._estimate_rec
-        if est is None and self._parts is not None:
-            est = self._estimate_rec = self._parts.record()
-        return est
-
+    # ------------------------------------------------------------------ queries
     def initial_pose(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """``(base_pos, base_quat, q)`` of the robot standing at the start of the walk."""
-        cmd = command_from_sample(self.pattern.sample(0.0), "DSP")
+        cmd = command_from_sample(self.pattern.sample(0.0), PhaseName.DSP)
         for _ in range(20):  # converge the CoM correction
-            res = self._ik(cmd, None)
-        body = cmd.cog_pos - self.body_offset + self.com_correction
-        return body, _QUAT_ID.copy(), res.q
+            targets = self._leg_targets(cmd, None)
+            sol = self._solve_legs(cmd, targets)
+            self.com_correction = self._match_com(cmd, targets.body, sol.q).correction
+        return np.array(self._leg_targets(cmd, None).body), np.array(_QUAT_ID), sol.q
 
     @property
     def events(self) -> list[StepEvent]:
         return self.machine.ctx.events
 
     @property
-    def phase(self) -> str:
+    def phase(self) -> PhaseName:
         return self.machine.name
 
     @property
@@ -225,57 +209,180 @@ class WalkingController:
         return float(self.pattern.timeline.t_end)
 
     # ------------------------------------------------------------------ cycle
-    def _ik(self, cmd: Command, offsets: FootOffsets | None) -> ik.IKResult:
-        """Joint positions for the commanded task-space targets.
+    def step(self, s: SensorRecord) -> CommandRecord:
+        """One control cycle: the stages of the module docstring, in order."""
+        contact = self.contacts.update(s)
+        cmd = self.machine.update(s.t, contact.state, self._feedback)
+        for side in cmd.folded:  # a phase folded the foot's offset into the plan
+            self.descent.touchdown(side, float(cmd.cog_pos[2]))
+        est = self._estimate(s, cmd, contact)
+        lowering = self._lower_swing(cmd, est)
+        offsets = self._stabilize(s, cmd, contact, est, lowering)
+        offsets = self._foot_heights(cmd, est, contact, offsets, lowering)
+        cmd = self._lower_body(cmd)
+        targets = self._leg_targets(cmd, offsets)
+        sol = self._solve_legs(cmd, targets)
+        com = self._match_com(cmd, targets.body, sol.q)
+        qd = self._feedforward(cmd, targets.body)
+        # the state for the next cycle
+        self.com_correction = com.correction
+        self._q_last = sol.q
+        self.joint_limit |= sol.limited
+        self.limited_joints.update(sol.limited_joints)
+        self._feedback = self._phase_feedback(est, lowering)
+        self.telemetry = self._telemetry(cmd, contact, est, offsets, com, sol.limited)
+        return CommandRecord(sol.q, qd)
 
-        The upper body's position is chosen so that the robot's whole-body centre of mass
-        (computed with the controller's own kinematic model) is the three-mass model's
-        (eq. 1): the commanded body position is ``x_b - offset + c`` where the correction
-        ``c`` integrates the CoM error of the previous cycles' solutions (one forward
-        kinematics per cycle; at 1 kHz it converges within a few cycles and removes the
-        error of lumping the thighs into the upper body).
+    def _estimate(self, s: SensorRecord, cmd: Command, contact: Contact) -> Estimate:
+        """State estimate anchored at the supporting feet.
+
+        The feet under force control that are sensed on the ground anchor the base (a
+        gliding swing foot in the air does not); if none is, the planned support does.
         """
-        # scalar arithmetic throughout, operation for operation that of the array expressions
-        # ``body = cog_pos - body_offset + com_correction``, ``ankle = foot + ankle offset``
-        cc = self.com_correction
-        c0, c1, c2 = cc.tolist()
+        left = cmd.force_left and (contact.state[Side.LEFT] or cmd.swing is not Side.LEFT)
+        right = cmd.force_right and (contact.state[Side.RIGHT] or cmd.swing is not Side.RIGHT)
+        stance: str
+        if left and right:
+            stance = "both"
+        elif left:
+            stance = Side.LEFT
+        elif right:
+            stance = Side.RIGHT
+        else:
+            stance = "both" if cmd.swing is None else cmd.swing.other
+        k0, k1, k2 = self.ankle
+        l0, l1, l2 = cmd.foot_left.tolist()
+        r0, r1, r2 = cmd.foot_right.tolist()
+        anchor = {Side.LEFT: (l0 + k0, l1 + k1, l2 + k2), Side.RIGHT: (r0 + k0, r1 + k1, r2 + k2)}
+        ground = 0.5 * (l2 + r2) if stance == "both" else (l2 if stance == Side.LEFT else r2)
+        return self.estimator.update(s, stance, anchor, ground_z=ground)
+
+    def _lower_swing(self, cmd: Command, est: Estimate) -> SwingLowering | None:
+        """Glide: the swing foot is lowered by the force control (:class:`SwingDescent`),
+        no further than the leg reaches (its knee near the software limit)."""
+        sw = cmd.swing
+        if not cmd.lower_swing or sw is None:
+            return None
+        share = cmd.load_left if sw is Side.LEFT else 1.0 - cmd.load_left
+        at_reach = self._q_last[_KNEE[sw]] < self._knee_lo + REACH_MARGIN
+        fz = est.fz_left if sw is Side.LEFT else est.fz_right
+        return SwingLowering(
+            sw, self.descent.lower(sw, share * self.stabilizer.weight, fz, at_reach)
+        )
+
+    def _stabilize(
+        self, s: SensorRecord, cmd: Command, contact: Contact, est: Estimate,
+        lowering: SwingLowering | None,
+    ) -> FootOffsets:
+        """The stabilizer's foot offsets; a lowered swing foot is not force controlled and
+        the stance foot is the only support."""
+        load_left = cmd.load_left
+        force = {Side.LEFT: cmd.force_left, Side.RIGHT: cmd.force_right}
+        if lowering is not None:
+            force[lowering.side] = False
+            load_left = 0.0 if lowering.side is Side.LEFT else 1.0
+        cop_ref = self._cop_refs(s.t, cmd)
+        fl, fr = cmd.foot_left.tolist(), cmd.foot_right.tolist()
+        gyro = s.imu_gyro.tolist()
+        return self.stabilizer.update(
+            Inclination(
+                math.radians(est.roll_deg), math.radians(est.pitch_deg), gyro[0], gyro[1]
+            ),
+            FootTask(
+                force[Side.LEFT], contact.state[Side.LEFT], load_left, (fl[0], fl[1]),
+                cop_ref[0], est.fz_left, est.cop_left,
+            ),
+            FootTask(
+                force[Side.RIGHT], contact.state[Side.RIGHT], 1.0 - load_left, (fr[0], fr[1]),
+                cop_ref[1], est.fz_right, est.cop_right,
+            ),
+        )  # fmt: skip
+
+    def _cop_refs(self, t: float, cmd: Command) -> tuple[XY, XY]:
+        """Each foot's reference CoP: the ZMP, or in double support its end of the ramp."""
+        zmp = cmd.zmp.tolist()
+        if not (cmd.force_left and cmd.force_right) or cmd.phase != PhaseName.DSP:
+            return (zmp[0], zmp[1]), (zmp[0], zmp[1])
+        seg = self.pattern.timeline.segment_at(t)
+        a0, a1 = seg.zmp0.tolist()
+        b0, b1 = seg.zmp1.tolist()
+        out: list[XY] = []
+        for foot in (cmd.foot_left, cmd.foot_right):
+            f0, f1, _ = foot.tolist()
+            da = (a0 - f0) ** 2 + (a1 - f1) ** 2
+            db = (b0 - f0) ** 2 + (b1 - f1) ** 2
+            out.append((a0, a1) if da <= db else (b0, b1))
+        return out[0], out[1]
+
+    def _foot_heights(
+        self, cmd: Command, est: Estimate, contact: Contact, offsets: FootOffsets,
+        lowering: SwingLowering | None,
+    ) -> FootOffsets:
+        """The stabilizer's offsets plus the glide's lowering of the swing foot and, in the
+        SSP, the swing foot's height from the encoders (:class:`SwingHeightFeedback`)."""
+        dz = {Side.LEFT: offsets.left.dz, Side.RIGHT: offsets.right.dz}
+        if lowering is not None:
+            dz[lowering.side] += self.descent.foot_offset(lowering.side)
+        sw = cmd.swing
+        height = self.swing_height.update(
+            sw if cmd.phase == PhaseName.SSP else None,
+            (est.ankle_left, est.ankle_right),
+            (cmd.foot_left, cmd.foot_right),
+            touching=sw is not None and contact.touching[sw],
+        )
+        return FootOffsets(
+            offsets.left._replace(dz=dz[Side.LEFT] + height[0]),
+            offsets.right._replace(dz=dz[Side.RIGHT] + height[1]),
+        )
+
+    def _lower_body(self, cmd: Command) -> Command:
+        """The upper body's share of the glide's descent (:meth:`SwingDescent.body_offset`)."""
+        body_dz = self.descent.body_offset(float(cmd.cog_pos[2]))
+        if body_dz == 0.0:
+            return cmd
+        cog = cmd.cog_pos.copy()
+        cog[2] += body_dz
+        return cmd._replace(cog_pos=cog)
+
+    def _leg_targets(self, cmd: Command, offsets: FootOffsets | None) -> LegTargets:
+        """Body position ``x_b - offset + c`` (``c`` the CoM correction, :meth:`_match_com`)
+        and the ankle poses: the feet's ground points raised by the ankle height, with the
+        stabilizer's offsets (``None``: the pattern alone)."""
+        c0, c1, c2 = self.com_correction
         g0, g1, g2 = cmd.cog_pos.tolist()
-        b0, b1, b2 = self.body_offset.tolist()
+        b0, b1, b2 = self.body_offset
         body = (g0 - b0 + c0, g1 - b1 + c1, g2 - b2 + c2)
-        k0, k1, k2 = self.ankle.tolist()
+        k0, k1, k2 = self.ankle
         l0, l1, l2 = cmd.foot_left.tolist()
         r0, r1, r2 = cmd.foot_right.tolist()
         if offsets is None:
-            al = (l0 + k0, l1 + k1, l2 + k2)
-            ar = (r0 + k0, r1 + k1, r2 + k2)
-            rl = rr = _EYE9
-        else:
-            al = (l0 + k0, l1 + k1, l2 + k2 + offsets.dz_left)
-            ar = (r0 + k0, r1 + k1, r2 + k2 + offsets.dz_right)
-            rol, ror = offsets.rot_left.tolist(), offsets.rot_right.tolist()
-            rl = rpy_to_rows(rol[0], rol[1], 0.0)
-            rr = rpy_to_rows(ror[0], ror[1], 0.0)
-        self._last_body = body
-        res = self._solve_legs(cmd, body, al, rl, ar, rr)
-        m0, m1, m2 = self.estimator.com_scalar(res.q, body, _QUAT_ID4)
-        mc = self._model_com(cmd)
-        self._model_com_of = (cmd, mc)
-        gain = COM_CORRECTION_GAIN
-        cc[0] = c0 + gain * (mc[0] - m0)
-        cc[1] = c1 + gain * (mc[1] - m1)
-        cc[2] = c2 + gain * (mc[2] - m2)
+            return LegTargets(
+                body, (l0 + k0, l1 + k1, l2 + k2), _EYE9, (r0 + k0, r1 + k1, r2 + k2), _EYE9
+            )
+        ol, orr = offsets.left, offsets.right
+        return LegTargets(
+            body,
+            (l0 + k0, l1 + k1, l2 + k2 + ol.dz),
+            rpy_to_rows(ol.roll, ol.pitch, 0.0),
+            (r0 + k0, r1 + k1, r2 + k2 + orr.dz),
+            rpy_to_rows(orr.roll, orr.pitch, 0.0),
+        )
+
+    def _solve_legs(self, cmd: Command, x: LegTargets) -> ik.IKResult:
+        """The leg IK of the targets, with toe-off of a swing foot whose ankle would near its
+        limit (:meth:`_toe_off`)."""
+        res = ik.solve(
+            self.robot, x.body, _EYE9, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
+        )
+        sw = cmd.swing
+        if sw is not None and cmd.phase == PhaseName.SSP and not self._ankle_clear(res, sw):
+            res = self._toe_off(res, sw, x)
         return res
 
-    def _toe_off(
-        self,
-        res: ik.IKResult,
-        swing: str,
-        body: FloatArray,
-        al: FloatArray,
-        rl: FloatArray,
-        ar: FloatArray,
-        rr: FloatArray,
-    ) -> ik.IKResult:
+    def _ankle_clear(self, res: ik.IKResult, swing: Side) -> bool:
+        return float(res.q[_ANKLE_PITCH[swing]]) >= self._ankle_lo + TOE_OFF_MARGIN
+
+    def _toe_off(self, res: ik.IKResult, swing: Side, x: LegTargets) -> ik.IKResult:
         """Lift the heel of a trailing swing foot about its toe joint (toe-off).
 
         A foot lifted far behind the body would need more ankle dorsiflexion than the joint
@@ -287,8 +394,9 @@ class WalkingController:
         p = self.robot
         i = _ANKLE_PITCH[swing]
         lo = self._ankle_lo + TOE_OFF_MARGIN
-        if float(res.q[i]) >= lo:
-            return res
+        body = np.array(x.body)
+        al, ar = np.array(x.ankle_left), np.array(x.ankle_right)
+        rl, rr = np.array(x.rot_left).reshape(3, 3), np.array(x.rot_right).reshape(3, 3)
         toe_x = p.sole_length - p.heel_back - p.toe_length
         h = p.ankle_height
         theta = 0.0
@@ -299,7 +407,7 @@ class WalkingController:
             c, s_ = math.cos(theta), math.sin(theta)
             shift = np.array([toe_x * (1.0 - c) + h * s_, 0.0, toe_x * s_ + h * (c - 1.0)])
             pitch = rpy_to_matrix(0.0, theta, 0.0)
-            if swing == "l":
+            if swing is Side.LEFT:
                 res = ik.solve(p, body, _EYE, al + shift, rl @ pitch, ar, rr, toe_left=-theta)
             else:
                 res = ik.solve(p, body, _EYE, al, rl, ar + shift, rr @ pitch, toe_right=-theta)
@@ -307,207 +415,76 @@ class WalkingController:
                 break
         return res
 
-    def _nominal_q(self, cmd: Command, body: tuple[float, float, float]) -> FloatArray:
-        """Joint positions of the pattern alone (no stabilizer offsets), for the feedforward."""
-        k0, k1, k2 = self.ankle.tolist()
-        l0, l1, l2 = cmd.foot_left.tolist()
-        r0, r1, r2 = cmd.foot_right.tolist()
-        al = (l0 + k0, l1 + k1, l2 + k2)
-        ar = (r0 + k0, r1 + k1, r2 + k2)
-        return self._solve_legs(cmd, body, al, _EYE9, ar, _EYE9).q
+    def _match_com(self, cmd: Command, body: Vec3, q: FloatArray) -> ComMatch:
+        """The CoM correction ``c`` of the body position.
 
-    def _solve_legs(
-        self,
-        cmd: Command,
-        body: tuple[float, float, float],
-        al: tuple[float, float, float],
-        rl: ik.Mat,
-        ar: tuple[float, float, float],
-        rr: ik.Mat,
-    ) -> ik.IKResult:
-        """The leg IK of ankle targets ``al``/``ar`` (rotations row-major 9-tuples), with
-        toe-off of a swing foot whose ankle would near its limit (:meth:`_toe_off`)."""
-        res = ik.solve_scalar(self.robot, body, _EYE9, al, rl, ar, rr)
-        sw = cmd.swing
-        if (
-            sw is not None
-            and cmd.phase == "SSP"
-            and not float(res.q[_ANKLE_PITCH[sw]]) >= self._ankle_lo + TOE_OFF_MARGIN
-        ):  # (the toe-off's own early return, checked before building its arrays)
-            res = self._toe_off(
-                res, sw, np.array(body), np.array(al), np.array(rl).reshape(3, 3),
-                np.array(ar), np.array(rr).reshape(3, 3),
-            )  # fmt: skip
-        return res
-
-    def step(self, s: SensorRecord) -> CommandRecord:
-        """One control cycle."""
-        t = s.t
-        contact = self.contacts.update(s)
-        ctx = self.machine.ctx
-        cmd = self.machine.update(t, contact)
-        folded = bool(ctx.reset_offset)
-        if folded:
-            for side in ctx.reset_offset:  # a phase folded the foot's offset into the plan
-                self.descent.touchdown(side, float(cmd.cog_pos[2]))
-            ctx.reset_offset.clear()
-        est = self._estimate_parts(s, cmd, contact)
-        meas = {
-            "l": _measurement(est.fz_left, est.cop_left),
-            "r": _measurement(est.fz_right, est.cop_right),
-        }
-        force = {"l": cmd.force_left, "r": cmd.force_right}
-        load_left = cmd.load_left
-        sw = cmd.swing
-        lower = cmd.lower_swing and sw is not None
-        if lower:
-            # glide: the swing foot is lowered by the force control (SwingDescent); the
-            # stabilizer treats the stance foot as the only support
-            assert sw is not None
-            share = load_left if sw == "l" else 1.0 - load_left
-            # the descent stops where the leg is stretched (its knee near the software limit)
-            at_reach = self._q_last[_KNEE[sw]] < self._knee_lo + REACH_MARGIN
-            ctx.swing_offset[sw] = self.descent.lower(
-                sw, share * self.stabilizer.weight, meas[sw].fz, at_reach
-            )
-            force[sw] = False
-            load_left = 0.0 if sw == "l" else 1.0
-        gyro = s.imu_gyro
-        fl, fr = cmd.foot_left, cmd.foot_right
-        offsets = self.stabilizer.update(
-            roll=math.radians(est.roll_deg),
-            pitch=math.radians(est.pitch_deg),
-            roll_rate=float(gyro[0]),
-            pitch_rate=float(gyro[1]),
-            cop_ref=self._cop_refs(t, cmd),
-            load_left=load_left,
-            contact=contact,
-            force_controlled=force,
-            feet_xy={"l": fl[:2], "r": fr[:2]},
-            meas=meas,
-        )
-        dz_l, dz_r = offsets.dz_left, offsets.dz_right
-        if lower:  # the glide's lowering of the swing foot
-            if sw == "l":
-                dz_l += self.descent.foot_offset("l")
-            else:
-                dz_r += self.descent.foot_offset("r")
-        # the swing foot's height from the encoders (SwingHeightFeedback), in the SSP
-        hl, hr = self.swing_height.update(
-            sw if cmd.phase == "SSP" else None,
-            (est.ankle_left, est.ankle_right),
-            (cmd.foot_left, cmd.foot_right),
-            touching=sw is not None
-            and (self.contacts.left if sw == "l" else self.contacts.right).touching,
-        )
-        if lower or hl != 0.0 or hr != 0.0:
-            offsets = replace(offsets, dz_left=dz_l + hl, dz_right=dz_r + hr)
-        body_dz = self.descent.body_offset(float(cmd.cog_pos[2]))
-        if body_dz != 0.0:
-            cog = cmd.cog_pos.copy()
-            cog[2] += body_dz
-            cmd = replace(cmd, cog_pos=cog)
-        res = self._ik(cmd, offsets)
-        q = res.q
-        self._q_last = q
-        limited = res.limited
-        if limited:
-            self.joint_limit = True
-            self.limited_joints.update(res.limited_joints)
-        np.minimum(self.q_min, q, out=self.q_min)
-        np.maximum(self.q_max, q, out=self.q_max)
-        self._parts = est
-        # where the feet are, by the kinematics from the supporting foot (ground points),
-        # for the phases: a touchdown's height is where the foot actually stopped
-        ah = self.robot.ankle_height
-        ctx.feet_measured["l"] = (est.ankle_left[0], est.ankle_left[1], est.ankle_left[2] - ah)
-        ctx.feet_measured["r"] = (est.ankle_right[0], est.ankle_right[1], est.ankle_right[2] - ah)
-        self._estimate_rec = None
-        mc = self._model_com_of
-        cog_ref = np.array(mc[1] if mc is not None and mc[0] is cmd else self._model_com(cmd))
-        tel = _new(Telemetry)
-        (
-            set_t, set_phase, set_step, set_zmp_ref, set_zmp, set_cog_ref, set_cog,
-            set_pitch, set_roll, set_cl, set_cr, set_fzl, set_fzr, set_jl,
-        ) = _TEL_SET  # fmt: skip
-        set_t(tel, t)
-        set_phase(tel, cmd.phase)
-        set_step(tel, cmd.step)
-        set_zmp_ref(tel, cmd.zmp)
-        set_zmp(tel, est.zmp)
-        set_cog_ref(tel, cog_ref)
-        set_cog(tel, est.com)
-        set_pitch(tel, est.pitch_deg)
-        set_roll(tel, est.roll_deg)
-        set_cl(tel, contact["l"])
-        set_cr(tel, contact["r"])
-        set_fzl(tel, est.fz_left)
-        set_fzr(tel, est.fz_right)
-        set_jl(tel, limited)
-        self.telemetry = tel
-        # velocity feedforward of the servos: the derivative of the *nominal* joint motion (the
-        # IK of the pattern without the stabilizer's offsets, same body), unfiltered, so the
-        # joints follow the pattern without lag; the stabilizer's small, fast corrections get
-        # no feedforward (differentiated, they would drive the damping loop). In a cycle in
-        # which a phase folded an offset into the plan (the nominal command jumps, the total
-        # does not) the previous feedforward is kept.
-        qd = self._qd
-        qn = self._nominal_q(cmd, self._last_body)
-        qn_prev = self._qn_prev
-        if qn_prev is not None and not folded:
-            np.subtract(qn, qn_prev, out=qd)
-            qd /= self.dt
-        self._qn_prev = qn
-        out = _new(CommandRecord)
-        _set_q_des(out, q)
-        _set_qd_des(out, qd.copy())
-        return out
-
-    def _cop_refs(self, t: float, cmd: Command) -> dict[str, FloatArray]:
-        """Each foot's reference CoP: the ZMP, or in double support its end of the ramp."""
-        if not (cmd.force_left and cmd.force_right) or cmd.phase != "DSP":
-            return {"l": cmd.zmp, "r": cmd.zmp}
-        seg = self.pattern.timeline.segment_at(t)
-        a, b = seg.zmp0, seg.zmp1
-        a0, a1 = a.tolist()
-        b0, b1 = b.tolist()
-        out: dict[str, FloatArray] = {}
-        for side, foot in (("l", cmd.foot_left), ("r", cmd.foot_right)):
-            f0, f1, _ = foot.tolist()
-            da = (a0 - f0) ** 2 + (a1 - f1) ** 2
-            db = (b0 - f0) ** 2 + (b1 - f1) ** 2
-            out[side] = a if da <= db else b
-        return out
-
-    def _estimate_parts(
-        self, s: SensorRecord, cmd: Command, contact: dict[str, bool]
-    ) -> EstimateParts:
-        """State estimate anchored at the supporting feet.
-
-        The feet under force control that are sensed on the ground anchor the base (a
-        gliding swing foot in the air does not); if none is, the planned support does.
+        The upper body's position is chosen so that the robot's whole-body centre of mass
+        (computed with the controller's own kinematic model) is the three-mass model's
+        (eq. 1), ``(m_b x_b + m_f (x_l + o) + m_f (x_r + o)) / (m_b + 2 m_f)``: ``c``
+        integrates the CoM error of the previous cycles' solutions (one forward kinematics
+        per cycle; at 1 kHz it converges within a few cycles and removes the error of
+        lumping the thighs into the upper body).
         """
-        left = cmd.force_left and (contact["l"] or cmd.swing != "l")
-        right = cmd.force_right and (contact["r"] or cmd.swing != "r")
-        if left and right:
-            stance = "both"
-        elif left:
-            stance = "l"
-        elif right:
-            stance = "r"
-        else:
-            stance = "r" if cmd.swing == "l" else "l" if cmd.swing == "r" else "both"
-        k0, k1, k2 = self.ankle.tolist()
+        m = self.masses
+        mb, mf = m.m_body, m.m_foot
+        tot = mb + 2.0 * mf
+        o = m.foot_height  # the foot masses' height above the ground points
+        c0, c1, c2 = cmd.cog_pos.tolist()
         l0, l1, l2 = cmd.foot_left.tolist()
         r0, r1, r2 = cmd.foot_right.tolist()
-        anchor = self.anchor
-        anchor["l"] = (l0 + k0, l1 + k1, l2 + k2)
-        anchor["r"] = (r0 + k0, r1 + k1, r2 + k2)
-        ground = l2 if stance == "l" else r2
-        if stance == "both":
-            ground = 0.5 * (l2 + r2)
-        return self.estimator.update_parts(s, stance, anchor, ground_z=ground)
+        mc = (
+            (mb * c0 + mf * l0 + mf * r0) / tot,
+            (mb * c1 + mf * l1 + mf * r1) / tot,
+            (mb * c2 + mf * (l2 + o) + mf * (r2 + o)) / tot,
+        )
+        w0, w1, w2 = self.estimator.com(q, body, _QUAT_ID)
+        k0, k1, k2 = self.com_correction
+        gain = COM_CORRECTION_GAIN
+        return ComMatch(
+            mc, (k0 + gain * (mc[0] - w0), k1 + gain * (mc[1] - w1), k2 + gain * (mc[2] - w2))
+        )
 
-    def _estimate(self, s: SensorRecord, cmd: Command, contact: dict[str, bool]) -> Estimate:
-        """:meth:`_estimate_parts` as the :class:`Estimate` record."""
-        return self._estimate_parts(s, cmd, contact).record()
+    def _feedforward(self, cmd: Command, body: Vec3) -> FloatArray:
+        """The servos' velocity feedforward: the derivative of the *nominal* joint motion.
+
+        The IK of the pattern without the stabilizer's offsets (same body), unfiltered, so
+        the joints follow the pattern without lag; the stabilizer's small, fast corrections
+        get no feedforward (differentiated, they would drive the damping loop). In a cycle
+        in which a phase folded an offset into the plan (the nominal command jumps, the
+        total does not) the previous feedforward is kept.
+        """
+        nominal = self._leg_targets(cmd, None)._replace(body=body)
+        qn = self._solve_legs(cmd, nominal).q
+        qn_prev = self._qn_prev
+        if qn_prev is not None and not cmd.folded:
+            self._qd = (qn - qn_prev) / self.dt
+        self._qn_prev = qn
+        return self._qd.copy()
+
+    def _phase_feedback(self, est: Estimate, lowering: SwingLowering | None) -> PhaseFeedback:
+        """Where the feet are (ground points by the kinematics from the supporting foot) and
+        the latest lowering of each foot, for the phases of the next cycle."""
+        ah = self.robot.ankle_height
+        al, ar = est.ankle_left, est.ankle_right
+        offset = self._feedback.swing_offset
+        if lowering is not None:
+            offset = {**offset, lowering.side: lowering.offset}
+        return PhaseFeedback(
+            {Side.LEFT: (al[0], al[1], al[2] - ah), Side.RIGHT: (ar[0], ar[1], ar[2] - ah)},
+            offset,
+        )
+
+    def _telemetry(
+        self, cmd: Command, contact: Contact, est: Estimate, offsets: FootOffsets,
+        com: ComMatch, limited: bool,
+    ) -> Telemetry:
+        zr = cmd.zmp.tolist()
+        fl, fr = cmd.foot_left.tolist(), cmd.foot_right.tolist()
+        fb = self._feedback.feet_measured
+        return Telemetry(
+            est.t, cmd.phase, cmd.step, (zr[0], zr[1]), est.zmp, com.model_com, est.com,
+            est.pitch_deg, est.roll_deg, contact.state[Side.LEFT], contact.state[Side.RIGHT],
+            est.fz_left, est.fz_right, limited, est.cop_left, est.cop_right,
+            (fl[0], fl[1], fl[2] + offsets.left.dz), (fr[0], fr[1], fr[2] + offsets.right.dz),
+            fb[Side.LEFT], fb[Side.RIGHT],
+        )  # fmt: skip

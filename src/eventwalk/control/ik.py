@@ -14,31 +14,32 @@ and the ankle point is ``hip - thigh_length * R_thigh[:, 2] - shank_length * R_s
 The toe joint moves only the toe segment: it does not change the ankle pose and is passed
 through.
 
+Positions are 3-tuples and rotations row-major 9-tuples inside (arrays are accepted and
+converted once); :func:`forward_feet` returns tuples.
+
 The leg IK is Kajita's closed form ("Introduction to Humanoid Robotics", sec. 2.5) with the
 pelvis joints' rotation in the hip frame. The knee takes the positive (flexed) branch, hip
 yaw comes from ``atan2`` and stays near 0 for straight walking, so the solution is
-continuous. Everything is scalar ``math``: about 9 us for both legs in CPython
-(``benchmarks/bench_ik.py``).
+continuous. Everything is scalar ``math`` (``benchmarks/bench_ik.py`` times it).
 """
 
 from __future__ import annotations
 
 import math
-import operator
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from math import acos as _acos
 from math import atan2 as _atan2
 from math import cos as _cos
 from math import sin as _sin
 from math import sqrt as _sqrt
+from typing import NamedTuple
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, N_JOINTS, RobotParams
+from eventwalk.types import SIDES, FloatArray, Side
 
-FloatArray = NDArray[np.float64]
 Mat = tuple[float, float, float, float, float, float, float, float, float]
 """A rotation matrix as 9 floats, row-major."""
 Vec = tuple[float, float, float]
@@ -48,11 +49,9 @@ __all__ = [
     "LegFrames",
     "RELAXED_ARM_POSE",
     "default_q",
-    "feet_scalar",
     "forward_feet",
     "leg_frames",
     "solve",
-    "solve_scalar",
 ]
 
 RELAXED_ARM_POSE: dict[str, float] = {
@@ -65,21 +64,17 @@ RELAXED_ARM_POSE: dict[str, float] = {
 }
 """Arms hanging slightly out and bent (inside the software ranges) [rad]."""
 
-_I_HIP_YAW = {"l": JOINT_NAMES.index("l_hip_yaw"), "r": JOINT_NAMES.index("r_hip_yaw")}
-_I_TOE = {"l": JOINT_NAMES.index("l_toe"), "r": JOINT_NAMES.index("r_toe")}
-_LEGS = (
-    slice(_I_HIP_YAW["l"], _I_HIP_YAW["r"] + 7)
-    if _I_HIP_YAW["r"] == _I_HIP_YAW["l"] + 7
-    else slice(0, N_JOINTS)
-)
-"""Both legs' joints (contiguous: left hip yaw .. right toe), for the range test."""
-_LEG_IDX = frozenset(JOINT_NAMES.index(f"{s}_{j}") for s in "lr" for j in LEG_JOINTS)
+_IL, _IR = JOINT_NAMES.index("l_hip_yaw"), JOINT_NAMES.index("r_hip_yaw")
+_I_HIP_YAW = {Side.LEFT: _IL, Side.RIGHT: _IR}
+_ITL, _ITR = JOINT_NAMES.index("l_toe"), JOINT_NAMES.index("r_toe")
+_LEG_JOINT_IDX = (*range(_IL, _IL + 7), *range(_IR, _IR + 7))
+"""Both legs' joints (hip yaw .. toe), for the range test."""
+_LEG_IDX = frozenset(JOINT_NAMES.index(f"{s}_{j}") for s in SIDES for j in LEG_JOINTS)
 _UPPER_IDX = tuple(i for i in range(N_JOINTS) if i not in _LEG_IDX)
 _NAME_IDX = {n: i for i, n in enumerate(JOINT_NAMES)}
 
 
-@dataclass(frozen=True, slots=True)
-class IKResult:
+class IKResult(NamedTuple):
     """The joint solution of one IK call.
 
     Attributes:
@@ -114,8 +109,6 @@ class _Geom:
         "cos_knee_lo",
         "cos_knee_hi",
         "default_q",
-        "lo_legs",
-        "hi_legs",
     )
 
     def __init__(self, params: RobotParams) -> None:
@@ -140,8 +133,6 @@ class _Geom:
         for i in _UPPER_IDX:  # 0 may lie outside a software range: clip the default
             q[i] = min(max(q[i], self.lo[i]), self.hi[i])
         self.default_q = q
-        self.lo_legs = self.lo[_LEGS]
-        self.hi_legs = self.hi[_LEGS]
 
 
 _CACHE: dict[int, _Geom] = {}
@@ -166,11 +157,17 @@ def default_q(params: RobotParams) -> FloatArray:
 
 
 def _mat(rot: ArrayLike) -> Mat:
-    (a, b, c), (d, e, f), (g, h, i) = np.asarray(rot, dtype=float).tolist()
+    """A rotation as a row-major 9-tuple of floats (a 9-tuple passes through)."""
+    if type(rot) is tuple and len(rot) == 9:
+        return rot
+    a, b, c, d, e, f, g, h, i = np.asarray(rot, dtype=float).reshape(9).tolist()
     return (a, b, c, d, e, f, g, h, i)
 
 
 def _vec(p: ArrayLike) -> Vec:
+    """A point as a 3-tuple of floats (a 3-tuple passes through)."""
+    if type(p) is tuple and len(p) == 3:
+        return p
     x, y, z = np.asarray(p, dtype=float).tolist()
     return (x, y, z)
 
@@ -213,20 +210,9 @@ def _np_mat(m: Mat) -> FloatArray:
 
 
 def _pelvis(g: _Geom, pb: Vec, rb: Mat, q_pyaw: float, q_proll: float) -> tuple[Mat, Vec, Vec]:
-    """Pelvis rotation and the world positions of the left and right hip points."""
-    # rp = rb Rz(pelvis_yaw) Rx(pelvis_roll), inlined (the arithmetic of _mul_rz, _mul_rx)
-    m0, m1, m2, m3, m4, m5, m6, m7, m8 = rb
-    c, s = _cos(q_pyaw), _sin(q_pyaw)
-    m0, m1, m3, m4, m6, m7 = (
-        m0 * c + m1 * s, m1 * c - m0 * s, m3 * c + m4 * s, m4 * c - m3 * s,
-        m6 * c + m7 * s, m7 * c - m6 * s,
-    )  # fmt: skip
-    c, s = _cos(q_proll), _sin(q_proll)
-    rp = (
-        m0, m1 * c + m2 * s, m2 * c - m1 * s,
-        m3, m4 * c + m5 * s, m5 * c - m4 * s,
-        m6, m7 * c + m8 * s, m8 * c - m7 * s,
-    )  # fmt: skip
+    """Pelvis rotation ``R_body Rz(pelvis_yaw) Rx(pelvis_roll)`` and the world positions of
+    the left and right hip points."""
+    rp = _mul_rx(_mul_rz(rb, q_pyaw), q_proll)
     hs, ph = g.half_spacing, g.pelvis_to_hip
     bx = pb[0] - ph * rp[2]
     by = pb[1] - ph * rp[5]
@@ -346,43 +332,9 @@ def solve(
     ankle on the hip-ankle line at the nearest reachable distance, and clears
     ``reachable``.
     """
-    return solve_scalar(
-        params,
-        _vec(body_pos),
-        _mat(body_rot),
-        _vec(left_foot_pos),
-        _mat(left_foot_rot),
-        _vec(right_foot_pos),
-        _mat(right_foot_rot),
-        q_upper,
-        toe_left,
-        toe_right,
-    )
-
-
-_IL, _IR = _I_HIP_YAW["l"], _I_HIP_YAW["r"]
-_lt, _gt = operator.lt, operator.gt
-_ITL, _ITR = _I_TOE["l"], _I_TOE["r"]
-_new = object.__new__
-assert IKResult.__slots__ == ("q", "limited", "limited_joints", "reachable")
-_set_q, _set_limited, _set_limited_joints, _set_reachable = (
-    getattr(IKResult, f).__set__ for f in IKResult.__slots__
-)
-
-
-def solve_scalar(
-    params: RobotParams,
-    body_pos: Vec,
-    body_rot: Mat,
-    left_foot_pos: Vec,
-    left_foot_rot: Mat,
-    right_foot_pos: Vec,
-    right_foot_rot: Mat,
-    q_upper: Mapping[str, float] | Sequence[float] | FloatArray | None = None,
-    toe_left: float = 0.0,
-    toe_right: float = 0.0,
-) -> IKResult:
-    """:func:`solve` on plain floats: positions 3-tuples, rotations row-major 9-tuples."""
+    body_pos, body_rot = _vec(body_pos), _mat(body_rot)
+    left_foot_pos, left_foot_rot = _vec(left_foot_pos), _mat(left_foot_rot)
+    right_foot_pos, right_foot_rot = _vec(right_foot_pos), _mat(right_foot_rot)
     g = _geom(params)
     lo, hi = g.lo, g.hi
     limited: list[int] = []
@@ -407,32 +359,15 @@ def solve_scalar(
         limited.append(il + 3)
     if not ok_r:
         limited.append(ir + 3)
-    legs = q[_LEGS]
-    if any(map(_lt, legs, g.lo_legs)) or any(map(_gt, legs, g.hi_legs)):  # else: no clip
-        for i in range(il, il + 7):
-            if q[i] < lo[i]:
-                q[i] = lo[i]
-                limited.append(i)
-            elif q[i] > hi[i]:
-                q[i] = hi[i]
-                limited.append(i)
-        for i in range(ir, ir + 7):
-            if q[i] < lo[i]:
-                q[i] = lo[i]
-                limited.append(i)
-            elif q[i] > hi[i]:
-                q[i] = hi[i]
-                limited.append(i)
-    res = _new(IKResult)
-    _set_q(res, np.array(q))
-    if limited:
-        _set_limited(res, True)
-        _set_limited_joints(res, tuple(JOINT_NAMES[i] for i in sorted(set(limited))))
-    else:
-        _set_limited(res, False)
-        _set_limited_joints(res, ())
-    _set_reachable(res, ok_l and ok_r)
-    return res
+    for i in _LEG_JOINT_IDX:
+        if q[i] < lo[i]:
+            q[i] = lo[i]
+            limited.append(i)
+        elif q[i] > hi[i]:
+            q[i] = hi[i]
+            limited.append(i)
+    names = tuple(JOINT_NAMES[i] for i in sorted(set(limited))) if limited else ()
+    return IKResult(np.array(q), bool(limited), names, ok_l and ok_r)
 
 
 # --- forward kinematics ---------------------------------------------------------------
@@ -450,87 +385,40 @@ def _leg_fk(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec) -> tuple[Mat, 
 
 
 def _q_list(q: ArrayLike) -> list[float]:
-    ql = np.asarray(q, dtype=float).tolist()
+    if type(q) is list:
+        ql: list[float] = q
+    else:
+        ql = np.asarray(q, dtype=float).tolist()
     if len(ql) != N_JOINTS:
         raise ValueError(f"q must have {N_JOINTS} entries, got {len(ql)}")
     return ql
 
 
-def _leg_fk_foot(
-    l1: float, l2: float, q: list[float], i0: int, rp: Mat, hip: Vec
-) -> tuple[Vec, Mat]:
-    """Ankle and foot rotation of one leg: :func:`_leg_fk` with the rotations inlined (the
-    same arithmetic, operation for operation)."""
-    cos, sin = math.cos, math.sin
-    m0, m1, m2, m3, m4, m5, m6, m7, m8 = rp
-    # thigh: rp Rz(hip_yaw) Rx(hip_roll) Ry(hip_pitch)
-    a = q[i0]
-    c, s = cos(a), sin(a)
-    m0, m1, m3, m4, m6, m7 = (
-        m0 * c + m1 * s, m1 * c - m0 * s, m3 * c + m4 * s, m4 * c - m3 * s,
-        m6 * c + m7 * s, m7 * c - m6 * s,
-    )  # fmt: skip
-    a = q[i0 + 1]
-    c, s = cos(a), sin(a)
-    m1, m2, m4, m5, m7, m8 = (
-        m1 * c + m2 * s, m2 * c - m1 * s, m4 * c + m5 * s, m5 * c - m4 * s,
-        m7 * c + m8 * s, m8 * c - m7 * s,
-    )  # fmt: skip
-    a = q[i0 + 2]
-    c, s = cos(a), sin(a)
-    m0, m2, m3, m5, m6, m8 = (
-        m0 * c - m2 * s, m0 * s + m2 * c, m3 * c - m5 * s, m3 * s + m5 * c,
-        m6 * c - m8 * s, m6 * s + m8 * c,
-    )  # fmt: skip
-    kx, ky, kz = hip[0] - l1 * m2, hip[1] - l1 * m5, hip[2] - l1 * m8
-    # shank: Ry(knee)
-    a = q[i0 + 3]
-    c, s = cos(a), sin(a)
-    m0, m2, m3, m5, m6, m8 = (
-        m0 * c - m2 * s, m0 * s + m2 * c, m3 * c - m5 * s, m3 * s + m5 * c,
-        m6 * c - m8 * s, m6 * s + m8 * c,
-    )  # fmt: skip
-    ankle = (kx - l2 * m2, ky - l2 * m5, kz - l2 * m8)
-    # foot: Ry(ankle_pitch) Rx(ankle_roll)
-    a = q[i0 + 4]
-    c, s = cos(a), sin(a)
-    m0, m2, m3, m5, m6, m8 = (
-        m0 * c - m2 * s, m0 * s + m2 * c, m3 * c - m5 * s, m3 * s + m5 * c,
-        m6 * c - m8 * s, m6 * s + m8 * c,
-    )  # fmt: skip
-    a = q[i0 + 5]
-    c, s = cos(a), sin(a)
-    return ankle, (
-        m0, m1 * c + m2 * s, m2 * c - m1 * s,
-        m3, m4 * c + m5 * s, m5 * c - m4 * s,
-        m6, m7 * c + m8 * s, m8 * c - m7 * s,
-    )  # fmt: skip
+class FeetPose(NamedTuple):
+    """The world ankle points (3-tuples) and sole rotations (row-major 9-tuples)."""
 
-
-def feet_scalar(
-    params: RobotParams, q: list[float], body_pos: Vec, body_rot: Mat
-) -> tuple[Vec, Mat, Vec, Mat]:
-    """:func:`forward_feet` on plain floats: ``q`` a list of 24, rotations row-major 9-tuples."""
-    g = _geom(params)
-    rp, hip_l, hip_r = _pelvis(g, body_pos, body_rot, q[0], q[1])
-    al, fl = _leg_fk_foot(g.l1, g.l2, q, _IL, rp, hip_l)
-    ar, fr = _leg_fk_foot(g.l1, g.l2, q, _IR, rp, hip_r)
-    return al, fl, ar, fr
+    ankle_left: Vec
+    rot_left: Mat
+    ankle_right: Vec
+    rot_right: Mat
 
 
 def forward_feet(
     params: RobotParams, q: ArrayLike, body_pos: ArrayLike, body_rot: ArrayLike
-) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
-    """World ankle points and sole orientations ``(p_left, R_left, p_right, R_right)``.
+) -> FeetPose:
+    """World ankle points and sole orientations of both legs.
 
     ``q`` is the 24-joint vector; ``body_pos``/``body_rot`` the ``upper_body`` pose.
     """
-    al, fl, ar, fr = feet_scalar(params, _q_list(q), _vec(body_pos), _mat(body_rot))
-    return np.array(al), _np_mat(fl), np.array(ar), _np_mat(fr)
+    g = _geom(params)
+    ql = _q_list(q)
+    rp, hip_l, hip_r = _pelvis(g, _vec(body_pos), _mat(body_rot), ql[0], ql[1])
+    _, _, _, al, fl = _leg_fk(g, ql, _IL, rp, hip_l)
+    _, _, _, ar, fr = _leg_fk(g, ql, _IR, rp, hip_r)
+    return FeetPose(al, fl, ar, fr)
 
 
-@dataclass(frozen=True, slots=True)
-class LegFrames:
+class LegFrames(NamedTuple):
     """World frames along one leg (joint points and the rotations of the links below)."""
 
     hip: FloatArray
@@ -549,7 +437,7 @@ def leg_frames(
     ql = _q_list(q)
     rp, hip_l, hip_r = _pelvis(g, _vec(body_pos), _mat(body_rot), ql[0], ql[1])
     out = []
-    for side, hip in (("l", hip_l), ("r", hip_r)):
+    for side, hip in ((Side.LEFT, hip_l), (Side.RIGHT, hip_r)):
         rt, knee, rs, ankle, rf = _leg_fk(g, ql, _I_HIP_YAW[side], rp, hip)
         out.append(
             LegFrames(

@@ -14,9 +14,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-FloatArray = NDArray[np.float64]
+from eventwalk.types import FloatArray
+
 Rows9 = tuple[float, float, float, float, float, float, float, float, float]
 """A 3x3 matrix as 9 floats, row-major."""
 

@@ -21,7 +21,7 @@ import numpy as np
 
 from eventwalk.control.estimation import StateEstimator
 from eventwalk.planning.three_mass import ThreeMassParams
-from eventwalk.records import FloatArray
+from eventwalk.types import SIDES, FloatArray
 
 LEG_BODIES = ("hip_yaw_link", "hip_roll_link", "thigh", "shank", "ankle_link", "foot", "toe")
 
@@ -44,11 +44,11 @@ def lump_three_mass(
 ) -> Lumping:
     """Lump the robot in the joint configuration ``q`` with the upper body at ``body_pos``."""
     model, data = estimator.model, estimator.data
-    com = estimator.com(q, body_pos, np.array([1.0, 0.0, 0.0, 0.0]))
+    com = np.array(estimator.com(q, body_pos, np.array([1.0, 0.0, 0.0, 0.0])))
     mass = model.body_mass
     m_total = float(mass.sum())
     m_feet, z_feet, moment = 0.0, 0.0, np.zeros(3)
-    for side in ("l", "r"):
+    for side in SIDES:
         z_hip = float(data.xpos[model.body(f"{side}_thigh").id][2])
         foot = data.xpos[model.body(f"{side}_foot").id]
         z_sole = float(foot[2]) - ankle_height

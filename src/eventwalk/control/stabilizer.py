@@ -54,151 +54,115 @@ The ideal pattern is modified in three steps every control cycle:
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-
-import numpy as np
+from typing import NamedTuple
 
 from eventwalk.config import ControlConfig
-from eventwalk.records import FloatArray
+from eventwalk.types import GRAVITY, SIDES, Side
 
-G = 9.81
+XY = tuple[float, float]
+"""A horizontal point or moment ``(x, y)``."""
 
 
-@dataclass(frozen=True, slots=True)
-class FootOffsets:
-    """The admittance's modification of the ideal foot poses.
+class Inclination(NamedTuple):
+    """The upper body's roll and pitch from the IMU [rad] and their rates [rad/s]."""
 
-    ``rot_left``/``rot_right`` are (roll, pitch) [rad] of the sole about the ankle;
-    ``dz_left``/``dz_right`` vertical offsets [m].
+    roll: float
+    pitch: float
+    roll_rate: float
+    pitch_rate: float
+
+
+class FootTask(NamedTuple):
+    """What the stabilizer knows of one foot this cycle.
+
+    Attributes:
+        force_controlled: the foot is under force control (a stance foot, a foot in double
+            support or gliding down); otherwise it is position controlled.
+        contact: the foot is sensed in contact (debounced).
+        share: its share of the load distribution (0..1).
+        ground_xy: its planned ground point under the ankle.
+        cop_ref: its reference centre of pressure (the ZMP reference for a single stance
+            foot; in double support its own end of the ZMP ramp).
+        fz: its measured normal force [N].
+        cop: its measured centre of pressure (NaN when unloaded).
     """
 
-    rot_left: FloatArray
-    rot_right: FloatArray
-    dz_left: float
-    dz_right: float
-
-
-assert FootOffsets.__slots__ == ("rot_left", "rot_right", "dz_left", "dz_right")
-_new = object.__new__
-_set_rot_left, _set_rot_right, _set_dz_left, _set_dz_right = (
-    getattr(FootOffsets, f).__set__ for f in FootOffsets.__slots__
-)
-
-
-def _foot_offsets(
-    rot_left: FloatArray, rot_right: FloatArray, dz_left: float, dz_right: float
-) -> FootOffsets:
-    """``FootOffsets(...)`` built field by field (the same record, faster at 1 kHz)."""
-    out = _new(FootOffsets)
-    _set_rot_left(out, rot_left)
-    _set_rot_right(out, rot_right)
-    _set_dz_left(out, dz_left)
-    _set_dz_right(out, dz_right)
-    return out
-
-
-@dataclass(frozen=True, slots=True)
-class FootMeasurement:
-    """Measured normal force [N] and centre of pressure (world x, y) of one foot.
-
-    ``cop`` may be NaN when the foot carries no load.
-    """
-
+    force_controlled: bool
+    contact: bool
+    share: float
+    ground_xy: XY
+    cop_ref: XY
     fz: float
-    cop: FloatArray
+    cop: XY
 
 
-def inclination_moment(
-    roll: float, pitch: float, roll_rate: float, pitch_rate: float, cfg: ControlConfig
-) -> FloatArray:
+class FootOffset(NamedTuple):
+    """The admittance's modification of one ideal foot pose: the sole's roll and pitch about
+    the ankle [rad] and a vertical offset [m]."""
+
+    roll: float
+    pitch: float
+    dz: float
+
+
+class FootOffsets(NamedTuple):
+    """Both feet's :class:`FootOffset`."""
+
+    left: FootOffset
+    right: FootOffset
+
+    def of(self, side: Side) -> FootOffset:
+        return self.left if side is Side.LEFT else self.right
+
+
+def inclination_moment(inc: Inclination, cfg: ControlConfig) -> XY:
     """The correcting moment ``dT = (dT_x, dT_y)`` of the inclination control [N m]."""
-    return np.array(_inclination_moment(roll, pitch, roll_rate, pitch_rate, cfg))
-
-
-def _inclination_moment(
-    roll: float, pitch: float, roll_rate: float, pitch_rate: float, cfg: ControlConfig
-) -> tuple[float, float]:
-    """:func:`inclination_moment` as two floats (the 1 kHz path; scalar arithmetic)."""
     return (
-        -cfg.incl_kp * roll - cfg.incl_kd * roll_rate,
-        -cfg.incl_kp * pitch - cfg.incl_kd * pitch_rate,
+        -cfg.incl_kp * inc.roll - cfg.incl_kd * inc.roll_rate,
+        -cfg.incl_kp * inc.pitch - cfg.incl_kd * inc.pitch_rate,
     )
 
 
-def desired_foot_moment(
-    share: float, d_moment: FloatArray, zmp_ref: FloatArray, foot_xy: FloatArray, fz: float
-) -> FloatArray:
+def desired_foot_moment(share: float, d_moment: XY, cop_ref: XY, foot: XY, fz: float) -> XY:
     """Desired ground moment ``(T_x, T_y)`` on one foot about its ground point.
 
-    ``T_i = lambda_i (dT + (p_zmp - p_i) x F)`` with ``F = (0, 0, fz)``:
+    ``T_i = lambda_i (dT + (c_i - p_i) x F)`` with ``F = (0, 0, fz)``:
     ``(p x F)_x = p_y fz`` and ``(p x F)_y = -p_x fz``.
     """
-    return np.array(
-        _desired_foot_moment(
-            share, float(d_moment[0]), float(d_moment[1]), float(zmp_ref[0]),
-            float(zmp_ref[1]), float(foot_xy[0]), float(foot_xy[1]), fz,
-        )
-    )  # fmt: skip
+    dx = cop_ref[0] - foot[0]
+    dy = cop_ref[1] - foot[1]
+    return share * (d_moment[0] + dy * fz), share * (d_moment[1] - dx * fz)
 
 
-def _desired_foot_moment(
-    share: float, dm_x: float, dm_y: float, ref_x: float, ref_y: float, foot_x: float,
-    foot_y: float, fz: float,
-) -> tuple[float, float]:
-    """:func:`desired_foot_moment` on floats (the 1 kHz path; the same arithmetic)."""
-    dx = ref_x - foot_x
-    dy = ref_y - foot_y
-    return share * (dm_x + dy * fz), share * (dm_y - dx * fz)
-
-
-def clip_cop(cop: FloatArray, foot_xy: FloatArray, cfg: ControlConfig) -> FloatArray:
+def clip_cop(cop: XY, foot: XY, cfg: ControlConfig) -> XY:
     """A foot's reference CoP kept inside its sole (less a margin, ``cfg.cop_*``).
 
     In the first and the last double support the ZMP ramp starts (ends) between the feet,
     so one foot's end of the ramp is outside it: the admittance would wind up against the
     sole's edge and tilt the robot.
     """
-    return np.array(
-        _clip_cop(float(cop[0]), float(cop[1]), float(foot_xy[0]), float(foot_xy[1]), cfg)
-    )
+    dx = min(max(cop[0] - foot[0], -cfg.cop_back), cfg.cop_front)
+    dy = min(max(cop[1] - foot[1], -cfg.cop_side), cfg.cop_side)
+    return foot[0] + dx, foot[1] + dy
 
 
-def _clip_cop(
-    cop_x: float, cop_y: float, foot_x: float, foot_y: float, cfg: ControlConfig
-) -> tuple[float, float]:
-    """:func:`clip_cop` on floats (the 1 kHz path; the same arithmetic)."""
-    dx = min(max(cop_x - foot_x, -cfg.cop_back), cfg.cop_front)
-    dy = min(max(cop_y - foot_y, -cfg.cop_side), cfg.cop_side)
-    return foot_x + dx, foot_y + dy
-
-
-def measured_foot_moment(meas: FootMeasurement, foot_xy: FloatArray) -> FloatArray:
-    """Measured ground moment ``(T_x, T_y)`` on a foot about its ground point, from its CoP."""
-    cop = np.asarray(meas.cop, dtype=float)
-    return np.array(
-        _measured_foot_moment(
-            meas.fz, float(cop[0]), float(cop[1]), float(foot_xy[0]), float(foot_xy[1])
-        )
-    )
-
-
-def _measured_foot_moment(
-    fz: float, cop_x: float, cop_y: float, foot_x: float, foot_y: float
-) -> tuple[float, float]:
-    """:func:`measured_foot_moment` on floats (the 1 kHz path; the same arithmetic)."""
-    if fz <= 0.0 or not (math.isfinite(cop_x) and math.isfinite(cop_y)):
+def measured_foot_moment(fz: float, cop: XY, foot: XY) -> XY:
+    """Measured ground moment ``(T_x, T_y)`` on a foot about its ground point, from its CoP
+    (zero for an unloaded foot or an undefined CoP)."""
+    if fz <= 0.0 or not (math.isfinite(cop[0]) and math.isfinite(cop[1])):
         return 0.0, 0.0
-    return (cop_y - foot_y) * fz, -(cop_x - foot_x) * fz
-
-
-def _xy(a: FloatArray) -> tuple[float, float]:
-    """The first two entries of a small array as floats."""
-    v = a.tolist() if type(a) is np.ndarray else list(a)
-    return float(v[0]), float(v[1])
+    return (cop[1] - foot[1]) * fz, -(cop[0] - foot[0]) * fz
 
 
 class Stabilizer:
-    """Inclination control, load split and foot admittance, integrated at the control rate."""
+    """Inclination control, load split and foot admittance, integrated at the control rate.
+
+    Args:
+        cfg: the gains.
+        total_mass: the robot's mass [kg] (the desired total normal force is its weight).
+        dt: the control cycle [s].
+        swing_yield: whether a position-controlled swing foot yields to an early touch.
+    """
 
     def __init__(
         self, cfg: ControlConfig, total_mass: float, dt: float, *, swing_yield: bool = True
@@ -206,111 +170,85 @@ class Stabilizer:
         self.cfg = cfg
         self.swing_gain = cfg.swing_force_gain if swing_yield else 0.0
         """``K_S`` in use: the config's, or 0 when the swing foot does not yield."""
-        self.weight = total_mass * G
+        self.weight = total_mass * GRAVITY
         self.dt = dt
-        self.rot = {"l": np.zeros(2), "r": np.zeros(2)}
+        self.rot: dict[Side, XY] = {s: (0.0, 0.0) for s in SIDES}
+        """Each foot's admittance rotation (roll, pitch) [rad]."""
         self.dz = 0.0
-        self.dz_swing = {"l": 0.0, "r": 0.0}
-        self.last_d_moment = np.zeros(2)
-        self.last_share = {"l": 0.5, "r": 0.5}
+        """The double support's force-difference offset (``+dz`` lowers the left foot) [m]."""
+        self.dz_swing: dict[Side, float] = {s: 0.0 for s in SIDES}
+        """Each foot's early-touch lift [m]."""
+        self.last_share: dict[Side, float] = {s: 0.5 for s in SIDES}
 
-    def reset(self) -> None:
-        self.rot = {"l": np.zeros(2), "r": np.zeros(2)}
-        self.dz = 0.0
-        self.last_share = {"l": 0.5, "r": 0.5}
+    def update(self, inc: Inclination, left: FootTask, right: FootTask) -> FootOffsets:
+        """One control cycle: the three steps of the module docstring."""
+        feet = {Side.LEFT: left, Side.RIGHT: right}
+        d_moment = inclination_moment(inc, self.cfg)
+        for side, foot in feet.items():
+            self.rot[side] = self._admittance(self.rot[side], foot, d_moment)
+        both = left.force_controlled and right.force_controlled
+        self.dz = self._force_difference(left, right, both)
+        for side, foot in feet.items():
+            self.dz_swing[side] = self._swing_lift(self.dz_swing[side], foot, both)
+        return FootOffsets(
+            FootOffset(*self.rot[Side.LEFT], -0.5 * self.dz + self.dz_swing[Side.LEFT]),
+            FootOffset(*self.rot[Side.RIGHT], 0.5 * self.dz + self.dz_swing[Side.RIGHT]),
+        )
 
-    def update(
-        self,
-        *,
-        roll: float,
-        pitch: float,
-        roll_rate: float,
-        pitch_rate: float,
-        cop_ref: dict[str, FloatArray],
-        load_left: float,
-        contact: dict[str, bool],
-        force_controlled: dict[str, bool],
-        feet_xy: dict[str, FloatArray],
-        meas: dict[str, FootMeasurement],
-    ) -> FootOffsets:
-        """One control cycle.
-
-        Args:
-            roll, pitch: upper-body inclination from the IMU [rad].
-            roll_rate, pitch_rate: its rate [rad/s].
-            cop_ref: each foot's reference centre of pressure (x, y): the ZMP reference
-                for a single stance foot; in double support each foot's own point of the
-                ZMP ramp (so that the load-weighted mean is the ZMP reference).
-            load_left: the load distribution's share of the left foot (0..1).
-            contact: whether each foot (``"l"``, ``"r"``) is sensed in contact.
-            force_controlled: whether each foot is under force control this cycle
-                (stance feet, a foot in double support or gliding down); otherwise it is
-                position controlled and its offsets decay.
-            feet_xy: each foot's planned ground point (x, y).
-            meas: each foot's measured normal force and CoP.
-        """
-        cfg = self.cfg
-        dt = self.dt
-        # scalar arithmetic (1 kHz), operation for operation that of the array functions
-        dm_x, dm_y = _inclination_moment(roll, pitch, roll_rate, pitch_rate, cfg)
-        self.last_d_moment = np.array((dm_x, dm_y))
-        shares = {"l": load_left, "r": 1.0 - load_left}
-        lim = cfg.max_foot_rotation
-        gain_x, gain_y = cfg.torque_gain_roll, cfg.torque_gain
+    def _admittance(self, rot: XY, foot: FootTask, d_moment: XY) -> XY:
+        """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded."""
+        cfg, dt = self.cfg, self.dt
         decay = dt / cfg.torque_tau
-        for side in ("l", "r"):
-            rot = self.rot[side]
-            r_x, r_y = _xy(rot)
-            r_x -= r_x * decay
-            r_y -= r_y * decay
-            if force_controlled[side] and contact[side]:
-                f_x, f_y = _xy(feet_xy[side])
-                c_x, c_y = _xy(cop_ref[side])
-                ref_x, ref_y = _clip_cop(c_x, c_y, f_x, f_y, cfg)
-                des_x, des_y = _desired_foot_moment(
-                    shares[side], dm_x, dm_y, ref_x, ref_y, f_x, f_y, self.weight
-                )
-                m = meas[side]
-                c_x, c_y = _xy(m.cop)
-                meas_x, meas_y = _measured_foot_moment(m.fz, c_x, c_y, f_x, f_y)
-                # roll about x: a moment +x on the foot yields +x rotation, likewise y.
-                r_x += gain_x * (meas_x - des_x) * dt
-                r_y += gain_y * (meas_y - des_y) * dt
-            rot[0] = min(max(r_x, -lim), lim)
-            rot[1] = min(max(r_y, -lim), lim)
+        r_x, r_y = rot
+        r_x -= r_x * decay
+        r_y -= r_y * decay
+        if foot.force_controlled and foot.contact:
+            ref = clip_cop(foot.cop_ref, foot.ground_xy, cfg)
+            des_x, des_y = desired_foot_moment(
+                foot.share, d_moment, ref, foot.ground_xy, self.weight
+            )
+            meas_x, meas_y = measured_foot_moment(foot.fz, foot.cop, foot.ground_xy)
+            # roll about x: a moment +x on the foot yields +x rotation, likewise y.
+            r_x += cfg.torque_gain_roll * (meas_x - des_x) * dt
+            r_y += cfg.torque_gain * (meas_y - des_y) * dt
+        lim = cfg.max_foot_rotation
+        return min(max(r_x, -lim), lim), min(max(r_y, -lim), lim)
+
+    def _force_difference(self, left: FootTask, right: FootTask, both: bool) -> float:
+        """``d(dz)/dt = K_F (dF_des - dF_meas) - dz / tau`` in double support, bounded in
+        speed and size, with the touchdown's minimum lowering speed."""
+        cfg, dt = self.cfg, self.dt
+        dz = self.dz
+        dz -= dz * (dt / cfg.force_tau)
         # in double support the normal-force difference is controlled whether or not a foot
         # is sensed on the ground yet: an unloaded foot that should carry load is lowered
-        both = force_controlled["l"] and force_controlled["r"]
-        self.dz -= self.dz * (dt / cfg.force_tau)
         if both:
-            df_des = (shares["l"] - shares["r"]) * self.weight
-            df_meas = meas["l"].fz - meas["r"].fz
+            df_des = (left.share - right.share) * self.weight
+            df_meas = left.fz - right.fz
             # the admittance's speed is bounded (Lola's K_F ~ 1e-4 m/(N s) times its weight):
             # small corrections are fast, large height differences are found slowly
             rate = cfg.force_gain * (df_des - df_meas)
             lim = cfg.max_foot_dz_rate
-            self.dz += (lim if rate > lim else -lim if rate < -lim else rate) * dt
+            dz += (lim if rate > lim else -lim if rate < -lim else rate) * dt
             # touchdown: a foot taking the load (its share rising) that has not found the
             # ground yet is lowered at least at touchdown_speed; the law above starts slowly
             # because the desired load ramps up from zero (+dz lowers the left foot)
-            for side, sign in (("l", 1.0), ("r", -1.0)):
-                if shares[side] > self.last_share[side] and meas[side].fz < cfg.touchdown_force:
-                    self.dz += sign * cfg.touchdown_speed * dt
-        self.last_share = shares
-        self.dz = float(min(max(self.dz, -cfg.max_foot_dz), cfg.max_foot_dz))
-        # a position-controlled swing foot that touches the ground early carries no load in
-        # the plan (share 0): its height yields to the sensed force until the DSP begins
-        # in double support the lift is released (within ``swing_release`` s) and the
-        # force-difference law above takes over
+            for side, foot in ((Side.LEFT, left), (Side.RIGHT, right)):
+                if foot.share > self.last_share[side] and foot.fz < cfg.touchdown_force:
+                    dz += side.sign * cfg.touchdown_speed * dt
+        self.last_share = {Side.LEFT: left.share, Side.RIGHT: right.share}
+        return float(min(max(dz, -cfg.max_foot_dz), cfg.max_foot_dz))
+
+    def _swing_lift(self, z: float, foot: FootTask, both: bool) -> float:
+        """``d(dz_s)/dt = K_S F_s - dz_s / tau`` for a position-controlled foot that touches.
+
+        A swing foot that touches the ground early carries no load in the plan (share 0):
+        its height yields to the sensed force until the DSP begins; in double support the
+        lift is released (within ``swing_release`` s) and the force-difference law takes over.
+        """
+        cfg, dt = self.cfg, self.dt
         release = dt / (cfg.swing_release if both else cfg.force_tau)
-        for side in ("l", "r"):
-            z = self.dz_swing[side] * (1.0 - release)
-            if not force_controlled[side] and contact[side]:
-                z += self.swing_gain * max(meas[side].fz, 0.0) * dt  # lift
-            self.dz_swing[side] = float(min(max(z, -cfg.max_foot_dz), cfg.max_foot_dz))
-        return _foot_offsets(
-            self.rot["l"].copy(),
-            self.rot["r"].copy(),
-            -0.5 * self.dz + self.dz_swing["l"],
-            0.5 * self.dz + self.dz_swing["r"],
-        )
+        z = z * (1.0 - release)
+        if not foot.force_controlled and foot.contact:
+            z += self.swing_gain * max(foot.fz, 0.0) * dt  # lift
+        return float(min(max(z, -cfg.max_foot_dz), cfg.max_foot_dz))

@@ -26,6 +26,7 @@ offset is folded into it, and the body's lowering fades out with that blend::
 from __future__ import annotations
 
 from eventwalk.config import ControlConfig, EventConfig
+from eventwalk.types import SIDES, Side
 
 
 class SwingDescent:
@@ -37,13 +38,13 @@ class SwingDescent:
         self.speed = events.glide_lower_speed
         self.beta = events.glide_body_share
         self.dt = dt
-        self.depth = {"l": 0.0, "r": 0.0}
+        self.depth = {s: 0.0 for s in SIDES}
         """How far each foot has been lowered in the running glide [m] (>= 0)."""
         self._fade: tuple[float, float, float] | None = None
         """After a touchdown: (body lowering at contact, plan height then, plan height end)."""
 
     def lower(
-        self, side: str, f_desired: float, f_measured: float, at_reach: bool = False
+        self, side: Side, f_desired: float, f_measured: float, at_reach: bool = False
     ) -> float:
         """Lower foot ``side`` for one cycle; returns the foot's offset (<= 0) [m].
 
@@ -58,11 +59,11 @@ class SwingDescent:
         self.depth[side] = min(self.depth[side] + rate * self.dt, self.limit)
         return -self.depth[side]
 
-    def foot_offset(self, side: str) -> float:
+    def foot_offset(self, side: Side) -> float:
         """Vertical offset of foot ``side`` relative to the plan [m] (<= 0)."""
         return -self.depth[side]
 
-    def touchdown(self, side: str, plan_height: float) -> None:
+    def touchdown(self, side: Side, plan_height: float) -> None:
         """Contact: the foot's offset is now in the plan; the body lowering fades out.
 
         ``plan_height`` is the planned upper-body height at contact; the plan now blends it

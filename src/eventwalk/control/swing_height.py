@@ -29,7 +29,7 @@ stance foot, as without it.
 from __future__ import annotations
 
 from eventwalk.config import ControlConfig
-from eventwalk.records import FloatArray
+from eventwalk.types import SIDES, FloatArray, Side
 
 Vec = FloatArray | tuple[float, float, float]
 
@@ -43,12 +43,12 @@ class SwingHeightFeedback:
         self.release = dt / cfg.swing_height_release
         self.limit = cfg.swing_height_max
         self.dt = dt
-        self.dz = {"l": 0.0, "r": 0.0}
+        self.dz = {s: 0.0 for s in SIDES}
         """Each foot's height correction [m]."""
 
     def update(
         self,
-        swing: str | None,
+        swing: Side | None,
         measured: tuple[Vec, Vec],
         planned: tuple[Vec, Vec],
         touching: bool = False,
@@ -62,11 +62,11 @@ class SwingHeightFeedback:
             touching: the swing foot's sole or F/T senses the ground (raw, this cycle).
         """
         dz = self.dz
-        for side in ("l", "r"):
+        for side in SIDES:
             if side != swing:
                 dz[side] -= dz[side] * self.release
         if swing is not None and self.gain > 0.0 and not touching:
-            i_sw, i_st = (0, 1) if swing == "l" else (1, 0)
+            i_sw, i_st = (0, 1) if swing is Side.LEFT else (1, 0)
             e = (
                 (float(measured[i_sw][2]) - float(measured[i_st][2]))
                 - (float(planned[i_sw][2]) - float(planned[i_st][2]))
@@ -74,4 +74,4 @@ class SwingHeightFeedback:
             )
             u = dz[swing] - self.gain * e * self.dt
             dz[swing] = min(max(u, -self.limit), self.limit)
-        return dz["l"], dz["r"]
+        return dz[Side.LEFT], dz[Side.RIGHT]

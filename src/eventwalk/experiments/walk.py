@@ -206,7 +206,6 @@ def run_walk(
     dt = cfg.sim.control_dt
     n_max = int(round(min(ctl.done_time, cfg.sim.max_time) / dt))
     rows: list[tuple[float, ...]] = []  # the log's rows (LOG_COLUMNS), one per cycle
-    ankle_h = cfg.robot.ankle_height
     recorder = None
     if video_path is not None:
         from eventwalk.sim.render import VideoRecorder
@@ -228,19 +227,16 @@ def run_walk(
         max_pitch = max(max_pitch, abs(tel.pitch_deg))
         max_roll = max(max_roll, abs(tel.roll_deg))
         if keep_log:
-            est = ctl.estimate_parts
-            assert est is not None
             tr = sim.truth()
-            zr, zm = tel.zmp_ref.tolist(), tel.zmp.tolist()
-            cr, cg = tel.cog_ref.tolist(), tel.cog.tolist()
-            al, ar = est.ankle_left, est.ankle_right
+            zr, zm, cr, cg = tel.zmp_ref, tel.zmp, tel.cog_ref, tel.cog
+            fl, fr = tel.foot_left, tel.foot_right
             roll, pitch, _ = tr.base_rpy.tolist()
             com = tr.com.tolist()
             rows.append((
                 tel.t, phase_code[tel.phase], tel.step, zr[0], zr[1], zm[0], zm[1],
                 cr[0], cr[1], cr[2], cg[0], cg[1], cg[2], tel.pitch_deg, tel.roll_deg,
                 tel.contact_left, tel.contact_right, tel.fz_left, tel.fz_right,
-                al[0], al[1], al[2] - ankle_h, ar[0], ar[1], ar[2] - ankle_h,
+                fl[0], fl[1], fl[2], fr[0], fr[1], fr[2],
                 math.degrees(pitch), math.degrees(roll), com[0], com[1], com[2],
                 tel.joint_limit,
             ))  # fmt: skip

@@ -9,6 +9,10 @@ when the walk moves on to the next phase. The four phases of the paper are
 * :mod:`~eventwalk.phases.impact`, entered on early contact (Fig. 4, eq. 2);
 * :mod:`~eventwalk.phases.glide`, entered on late contact (Fig. 5, eqs. 3-10).
 
+The context flows one way: the machine fills it (the clock, the contact, the controller's
+:class:`PhaseFeedback` of the previous cycle) and the phases read it and edit the pattern;
+what a phase hands back to the controller travels in its :class:`Command` (``folded``).
+
 Phases are pluggable: a late-contact strategy other than the glide phase (a soft-touchdown
 descent, capture-point step adjustment) is another :class:`Phase` registered in the
 machine's table.
@@ -20,15 +24,16 @@ from __future__ import annotations
 
 from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import Any, ClassVar, NamedTuple
 
 from eventwalk.config import RunConfig
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
-from eventwalk.records import FloatArray
+from eventwalk.types import SIDES, FloatArray, PhaseName, Side
+
+Vec3 = tuple[float, float, float]
 
 
-@dataclass(frozen=True, slots=True)
-class Command:
+class Command(NamedTuple):
     """The task-space trajectories commanded this cycle (world frame).
 
     ``foot_*`` are ground points under the ankles; ``load_left`` the load distribution's share
@@ -36,7 +41,7 @@ class Command:
     support, or a gliding swing foot lowered by the force control).
     """
 
-    phase: str
+    phase: PhaseName
     step: int
     zmp: FloatArray
     cog_pos: FloatArray
@@ -47,55 +52,19 @@ class Command:
     load_left: float
     force_left: bool
     force_right: bool
-    swing: str | None = None
+    swing: Side | None = None
     lower_swing: bool = False
     """The swing foot is lowered by the force control until it touches (glide phase)."""
+    folded: tuple[Side, ...] = ()
+    """Feet whose force-control offset a phase folded into the plan this cycle (the plan
+    moved to where the foot is): the controller resets their offsets."""
 
+    def foot(self, side: Side) -> FloatArray:
+        """The commanded ground point of foot ``side``."""
+        return self.foot_left if side is Side.LEFT else self.foot_right
 
-assert Command.__slots__ == (
-    "phase", "step", "zmp", "cog_pos", "cog_vel", "cog_acc", "foot_left", "foot_right",
-    "load_left", "force_left", "force_right", "swing", "lower_swing",
-)  # fmt: skip
-_new = object.__new__
-(
-    _set_phase, _set_step, _set_zmp, _set_cog_pos, _set_cog_vel, _set_cog_acc,
-    _set_foot_left, _set_foot_right, _set_load_left, _set_force_left, _set_force_right,
-    _set_swing, _set_lower_swing,
-) = (getattr(Command, f).__set__ for f in Command.__slots__)  # fmt: skip
-
-
-def new_command(
-    phase: str,
-    step: int,
-    zmp: FloatArray,
-    cog_pos: FloatArray,
-    cog_vel: FloatArray,
-    cog_acc: FloatArray,
-    foot_left: FloatArray,
-    foot_right: FloatArray,
-    load_left: float,
-    force_left: bool,
-    force_right: bool,
-    swing: str | None = None,
-    lower_swing: bool = False,
-) -> Command:
-    """``Command(...)`` (positional), built field by field: the same record, several times
-    faster than the frozen dataclass's ``__init__`` (1 kHz)."""
-    c = _new(Command)
-    _set_phase(c, phase)
-    _set_step(c, step)
-    _set_zmp(c, zmp)
-    _set_cog_pos(c, cog_pos)
-    _set_cog_vel(c, cog_vel)
-    _set_cog_acc(c, cog_acc)
-    _set_foot_left(c, foot_left)
-    _set_foot_right(c, foot_right)
-    _set_load_left(c, load_left)
-    _set_force_left(c, force_left)
-    _set_force_right(c, force_right)
-    _set_swing(c, swing)
-    _set_lower_swing(c, lower_swing)
-    return c
+    def force_controlled(self, side: Side) -> bool:
+        return self.force_left if side is Side.LEFT else self.force_right
 
 
 @dataclass(slots=True)
@@ -117,53 +86,62 @@ class StepInfo:
 
     Attributes:
         step: its index.
-        swing, stance: the swinging and the standing foot (``"l"``/``"r"``).
+        swing, stance: the swinging and the standing foot.
         t0, t1: the SSP's planned window (``t1`` the planned touchdown).
         touched: its touchdown has been recorded.
     """
 
     step: int
-    swing: str
-    stance: str
+    swing: Side
+    stance: Side
     t0: float
     t1: float
     touched: bool = False
 
 
+class PhaseFeedback(NamedTuple):
+    """What the controller measured in the previous cycle, for the phases.
+
+    Attributes:
+        feet_measured: each foot's ground point estimated from the encoders and the IMU
+            (anchored at the supporting foot): a touchdown's height is where the foot
+            actually stopped.
+        swing_offset: each foot's latest vertical offset by the force control's lowering
+            (the glide's descent) [m].
+    """
+
+    feet_measured: dict[Side, Vec3]
+    swing_offset: dict[Side, float]
+
+
+NO_FEEDBACK = PhaseFeedback({}, {s: 0.0 for s in SIDES})
+
+
 @dataclass(slots=True)
 class PhaseContext:
-    """The machine's state shared by the phases (mutable bookkeeping).
+    """The machine's state shared by the phases (filled by the machine, read by the phases).
 
     Attributes:
         cfg: the run configuration.
         pattern: the pattern generator the phases read and edit (timeline, replanning).
         t: time of this cycle [s].
-        contact: debounced contact of each foot (``"l"``, ``"r"``).
+        contact: debounced contact of each foot.
+        feedback: the controller's measurements of the previous cycle.
         events: the touchdown record, one entry per step.
         current: the step whose SSP runs or ran last (``None`` before the first SSP).
         last: the command of the previous cycle (continuity of the commanded trajectories).
-        swing_offset: the stabilizer's vertical offset of each foot in the previous cycle
-            (the force control's lowering of a gliding foot), from the controller.
-        reset_offset: feet whose stabilizer offset the controller is to fold into the plan
-            (reset to zero) this cycle, because a phase moved the plan to where the foot is.
         replanned_step: the step the CoG was last replanned for.
-        feet_measured: each foot's ground point estimated from the encoders and the IMU
-            (anchored at the supporting foot) in the previous cycle, from the controller.
-        glide_s: the running glide's duration (0 outside the glide phase).
     """
 
     cfg: RunConfig
     pattern: PatternGenerator
     t: float = 0.0
-    contact: dict[str, bool] = field(default_factory=lambda: {"l": True, "r": True})
+    contact: dict[Side, bool] = field(default_factory=lambda: {s: True for s in SIDES})
+    feedback: PhaseFeedback = NO_FEEDBACK
     events: list[StepEvent] = field(default_factory=list)
     current: StepInfo | None = None
     last: Command | None = None
-    swing_offset: dict[str, float] = field(default_factory=lambda: {"l": 0.0, "r": 0.0})
-    reset_offset: set[str] = field(default_factory=set)
     replanned_step: int = 0
-    glide_s: float = 0.0
-    feet_measured: dict[str, tuple[float, float, float]] = field(default_factory=dict)
 
     def swing_touching(self) -> bool:
         """The swing foot of the running step is in contact past the lift-off share."""
@@ -190,17 +168,29 @@ class PhaseContext:
 
 
 class Phase(ABC):
-    """A walking phase: it commands the trajectories and names the next phase."""
+    """A walking phase: it commands the trajectories and names the next phase.
 
-    name: ClassVar[str]
+    The machine calls :meth:`enter` once on entering, :meth:`command` every cycle,
+    :meth:`next_phase` every cycle before it, and :meth:`exit` once on leaving.
+    """
+
+    name: ClassVar[PhaseName]
+    extends_step: ClassVar[bool] = False
+    """The phase runs past the planned touchdown of the step (its time counts as the
+    touchdown record's ``glide_s``)."""
 
     def enter(self, ctx: PhaseContext, sample: PatternSample) -> None:  # noqa: B027
         """Called once on entering the phase (may edit the pattern)."""
+
+    def exit(self, ctx: PhaseContext, sample: PatternSample) -> tuple[Side, ...]:
+        """Called once on leaving the phase (may edit the pattern). Returns the feet whose
+        force-control offset it folded into the plan (default: none)."""
+        return ()
 
     @abstractmethod
     def command(self, ctx: PhaseContext, sample: PatternSample) -> Command:
         """The trajectories commanded this cycle, from the ideal pattern ``sample``."""
 
     @abstractmethod
-    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> str | None:
+    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> PhaseName | None:
         """The phase to switch to in this cycle, or ``None`` to stay."""

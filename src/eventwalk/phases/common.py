@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from eventwalk.phases.base import Command, new_command
+from eventwalk.phases.base import Command
 from eventwalk.planning.pattern import PatternSample
+from eventwalk.types import PhaseName, Side
 
 
 def command_from_sample(
-    sample: PatternSample, phase: str, force_left: bool | None = None,
+    sample: PatternSample, phase: PhaseName, force_left: bool | None = None,
     force_right: bool | None = None,
 ) -> Command:
     """Command the ideal pattern as it is (the clock-timed DSP and SSP).
@@ -16,7 +17,7 @@ def command_from_sample(
     the sample's support).
     """
     support = sample.support
-    return new_command(
+    return Command(
         phase,
         sample.step,
         sample.zmp,
@@ -26,7 +27,7 @@ def command_from_sample(
         sample.foot_pos_left,
         sample.foot_pos_right,
         sample.load_left,
-        support in ("both", "l") if force_left is None else force_left,
-        support in ("both", "r") if force_right is None else force_right,
-        None if support == "both" else ("r" if support == "l" else "l"),
+        support in ("both", Side.LEFT) if force_left is None else force_left,
+        support in ("both", Side.RIGHT) if force_right is None else force_right,
+        None if support == "both" else Side(support).other,
     )

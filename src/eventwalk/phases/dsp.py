@@ -12,10 +12,11 @@ from __future__ import annotations
 from eventwalk.phases.base import Command, Phase, PhaseContext
 from eventwalk.phases.common import command_from_sample
 from eventwalk.planning.pattern import PatternSample
+from eventwalk.types import PhaseName
 
 
 class DSP(Phase):
-    name = "DSP"
+    name = PhaseName.DSP
 
     def enter(self, ctx: PhaseContext, sample: PatternSample) -> None:
         if sample.step != ctx.replanned_step:
@@ -23,7 +24,7 @@ class DSP(Phase):
             ctx.replan_from_last()
 
     def command(self, ctx: PhaseContext, sample: PatternSample) -> Command:
-        return command_from_sample(sample, "DSP")
+        return command_from_sample(sample, PhaseName.DSP)
 
-    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> str | None:
-        return "SSP" if sample.phase == "SSP" else None
+    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> PhaseName | None:
+        return PhaseName.SSP if sample.phase == PhaseName.SSP else None

@@ -40,7 +40,7 @@ from eventwalk.planning.orbital_energy import (
     replan_next_foothold,
 )
 from eventwalk.planning.pattern import PatternSample
-from eventwalk.records import FloatArray
+from eventwalk.types import FloatArray, PhaseName, Side
 
 
 @dataclass
@@ -48,8 +48,8 @@ class GlideState:
     """What the glide phase keeps from its start to the contact."""
 
     step: int
-    swing: str
-    stance: str
+    swing: Side
+    stance: Side
     t_end: float
     """The planned end of the SSP (start of the glide)."""
     cog_pos: FloatArray
@@ -59,8 +59,9 @@ class GlideState:
     """Eq. (7)'s stored reference, x and y."""
     foot_planned: FloatArray
     foot: FloatArray
-    foot_vel: FloatArray
     zmp: FloatArray
+    glide_s: float = 0.0
+    """The glide's duration so far [s]."""
 
 
 LEAD = 2
@@ -68,7 +69,8 @@ LEAD = 2
 
 
 class Glide(Phase):
-    name = "glide"
+    name = PhaseName.GLIDE
+    extends_step = True
 
     def __init__(self) -> None:
         self.state: GlideState | None = None
@@ -89,7 +91,7 @@ class Glide(Phase):
         # eq. (4): the ZMP keeps the SSP's velocity until the stance foot's front edge
         t_ssp = max(seg.ramp_t1 - seg.t0, dt)
         h_g = float(seg.dzmp[0]) / t_ssp
-        stance_pos = seg.left if cur.stance == "l" else seg.right
+        stance_pos = seg.left if cur.stance is Side.LEFT else seg.right
         p = cfg.robot
         x_b = float(stance_pos[0]) + (p.sole_length - p.heel_back) - cfg.events.safety_margin
         zmp_end = np.asarray(seg.zmp0 + seg.dzmp, dtype=np.float64)
@@ -114,7 +116,6 @@ class Glide(Phase):
             refs=(refs[0], refs[1]),
             foot_planned=foot_planned,
             foot=foot_planned.copy(),
-            foot_vel=np.zeros(3),
             zmp=zmp_end,
         )
 
@@ -130,7 +131,7 @@ class Glide(Phase):
         seg = pattern.timeline.segment_at(t)
         if seg.kind == "SSP" and seg.t1 < t + LEAD * dt:
             pattern.shift_after(t, t + LEAD * dt - seg.t1)
-        ctx.glide_s = t - st.t_end
+        st.glide_s = t - st.t_end
         # eq. (1) integrated further: a xdd + b x = r, with the glide ZMP and held feet
         terms = pattern.three_mass_terms(np.array([t]))
         a, b = float(terms.a[0]), float(terms.b[0])
@@ -154,17 +155,16 @@ class Glide(Phase):
             if out is not None:
                 # blended in from the planned foothold (no velocity step at the start)
                 dev = out[0] - float(st.foot_planned[i])
-                w, w_rate = blend_weight(ctx.glide_s, cfg.events.glide_blend_time)
+                w, _ = blend_weight(st.glide_s, cfg.events.glide_blend_time)
                 st.foot[i] = float(st.foot_planned[i]) + w * dev
-                st.foot_vel[i] = w * out[1] + w_rate * dev
         st.foot[2] = float(sample.foot(st.swing)[0][2])  # held vertically
         # the load shifts towards the swing foot as in a DSP: the force control lowers it
-        share_swing = min(ctx.glide_s / max(cfg.gait.t_dsp, dt), 1.0)
-        load_left = share_swing if st.swing == "l" else 1.0 - share_swing
+        share_swing = min(st.glide_s / max(cfg.gait.t_dsp, dt), 1.0)
+        load_left = share_swing if st.swing is Side.LEFT else 1.0 - share_swing
         stance_foot = sample.foot(st.stance)[0]
-        left, right = (st.foot, stance_foot) if st.swing == "l" else (stance_foot, st.foot)
+        left, right = (st.foot, stance_foot) if st.swing is Side.LEFT else (stance_foot, st.foot)
         return Command(
-            phase="glide",
+            phase=PhaseName.GLIDE,
             step=st.step,
             zmp=st.zmp.copy(),
             cog_pos=st.cog_pos.copy(),
@@ -180,15 +180,17 @@ class Glide(Phase):
         )
 
     # ---------------------------------------------------------------- contact
-    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> str | None:
+    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> PhaseName | None:
         st = self.state
         if st is None or not ctx.contact[st.swing]:
             return None
-        self._touchdown(ctx)
-        return "DSP"
+        return PhaseName.DSP
 
-    def _touchdown(self, ctx: PhaseContext) -> None:
-        """Contact: the foothold found, the shortened DSP (eqs. 3, 5), replanning (eq. 10)."""
+    def exit(self, ctx: PhaseContext, sample: PatternSample) -> tuple[Side, ...]:
+        """Contact: the foothold found, the shortened DSP (eqs. 3, 5), replanning (eq. 10).
+
+        Returns the swing foot: its force-control lowering is now in the plan.
+        """
         st = self.state
         assert st is not None and ctx.last is not None
         cfg = ctx.cfg
@@ -197,7 +199,6 @@ class Glide(Phase):
         t = ctx.t
         dt = cfg.sim.control_dt
         t_g = t - st.t_end
-        ctx.glide_s = t_g
         # end the extended SSP now
         seg = tl.segment_at(t)
         if seg.kind == "SSP" and seg.t1 > t:
@@ -205,14 +206,12 @@ class Glide(Phase):
         # the foothold actually found: where the commanded foot is in x, y; in z where the
         # foot stopped by the kinematics (the command, lowered by the force control, is a
         # little below by the time contact is confirmed); later footholds at its height
-        foot = ctx.last.foot_left if st.swing == "l" else ctx.last.foot_right
-        found = np.array(foot, dtype=np.float64)
-        found[2] += ctx.swing_offset[st.swing]
-        measured = ctx.feet_measured.get(st.swing)
+        found = np.array(ctx.last.foot(st.swing), dtype=np.float64)
+        found[2] += ctx.feedback.swing_offset[st.swing]
+        measured = ctx.feedback.feet_measured.get(st.swing)
         if measured is not None:
             found[2] = max(found[2], measured[2])
         pattern.set_foothold(st.step, found)
-        ctx.reset_offset.add(st.swing)
         # eq. (3): the shortened DSP; eq. (5): its ZMP from where it is to the new foot
         t_d = cfg.gait.t_dsp
         t_star = shortened_dsp(t_d, t_g, cfg.events.t_min)
@@ -242,3 +241,4 @@ class Glide(Phase):
                     pattern.set_foothold(nxt, new)
                     ctx.replan_from_last()
         self.state = None
+        return (st.swing,)

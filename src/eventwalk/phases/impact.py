@@ -21,10 +21,11 @@ from eventwalk.phases.base import Command, Phase, PhaseContext
 from eventwalk.phases.common import command_from_sample
 from eventwalk.planning.event_timing import shortened_ssp
 from eventwalk.planning.pattern import PatternSample
+from eventwalk.types import PhaseName
 
 
 class Impact(Phase):
-    name = "impact"
+    name = PhaseName.IMPACT
 
     def enter(self, ctx: PhaseContext, sample: PatternSample) -> None:
         cur = ctx.current
@@ -38,7 +39,7 @@ class Impact(Phase):
         ctx.pattern.set_foothold(cur.step, end)
 
     def command(self, ctx: PhaseContext, sample: PatternSample) -> Command:
-        return command_from_sample(sample, "impact", force_left=True, force_right=True)
+        return command_from_sample(sample, PhaseName.IMPACT, force_left=True, force_right=True)
 
-    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> str | None:
-        return "DSP" if sample.phase == "DSP" else None
+    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> PhaseName | None:
+        return PhaseName.DSP if sample.phase == PhaseName.DSP else None

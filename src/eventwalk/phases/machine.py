@@ -20,12 +20,21 @@ contact time and the glide duration).
 from __future__ import annotations
 
 from eventwalk.config import RunConfig
-from eventwalk.phases.base import Command, Phase, PhaseContext, StepEvent, StepInfo
+from eventwalk.phases.base import (
+    NO_FEEDBACK,
+    Command,
+    Phase,
+    PhaseContext,
+    PhaseFeedback,
+    StepEvent,
+    StepInfo,
+)
 from eventwalk.phases.dsp import DSP
 from eventwalk.phases.glide import Glide
 from eventwalk.phases.impact import Impact
 from eventwalk.phases.ssp import SSP
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
+from eventwalk.types import PhaseName, Side
 
 MAX_SWITCHES = 4
 """Phase switches allowed within one cycle (guards against a transition loop)."""
@@ -45,58 +54,72 @@ class PhaseMachine:
         self,
         cfg: RunConfig,
         pattern: PatternGenerator,
-        extra_phases: dict[str, Phase] | None = None,
+        extra_phases: dict[PhaseName, Phase] | None = None,
     ) -> None:
         self.cfg = cfg
         self.pattern = pattern
-        self.phases: dict[str, Phase] = {
-            "DSP": DSP(),
-            "SSP": SSP(cfg.impact_enabled, cfg.glide_enabled),
-            "impact": Impact(),
-            "glide": Glide(),
+        self.phases: dict[PhaseName, Phase] = {
+            PhaseName.DSP: DSP(),
+            PhaseName.SSP: SSP(cfg.impact_enabled, cfg.glide_enabled),
+            PhaseName.IMPACT: Impact(),
+            PhaseName.GLIDE: Glide(),
         }
         self.phases.update(extra_phases or {})
         self.ctx = PhaseContext(cfg=cfg, pattern=pattern)
-        self.current: Phase = self.phases["DSP"]
+        self.current: Phase = self.phases[PhaseName.DSP]
         self.pending: list[StepInfo] = []
         """Steps whose SSP is over but whose swing foot has not touched down yet (clock-
         timed modes walk on before the contact comes)."""
 
     @property
-    def name(self) -> str:
+    def name(self) -> PhaseName:
         return self.current.name
 
-    def update(self, t: float, contact: dict[str, bool]) -> Command:
-        """One cycle: contact bookkeeping, transitions, the command."""
+    def update(
+        self, t: float, contact: dict[Side, bool], feedback: PhaseFeedback = NO_FEEDBACK
+    ) -> Command:
+        """One cycle: contact bookkeeping, transitions (each left phase's exit hook, then
+        the next one's entry), the command.
+
+        Args:
+            t: the cycle's time [s].
+            contact: the debounced contact of each foot.
+            feedback: the controller's measurements of the previous cycle.
+        """
         ctx = self.ctx
         ctx.t = t
         ctx.contact = contact
+        ctx.feedback = feedback
         sample = self.pattern.sample(t)
-        if sample.phase == "SSP" and (ctx.current is None or ctx.current.step != sample.step):
+        if sample.phase == PhaseName.SSP and (
+            ctx.current is None or ctx.current.step != sample.step
+        ):
             self._begin_step(sample)
         self._record_touchdown()
+        folded: tuple[Side, ...] = ()
         for _ in range(MAX_SWITCHES):
             nxt = self.current.next_phase(ctx, sample)
             if nxt is None or nxt == self.current.name:
                 break
+            folded += self.current.exit(ctx, sample)
             self.current = self.phases[nxt]
             self.current.enter(ctx, sample)
             sample = self.pattern.sample(t)
         cmd = self.current.command(ctx, sample)
-        if cmd.phase != "glide":
-            ctx.glide_s = 0.0
+        if folded:
+            cmd = cmd._replace(folded=folded)
         ctx.last = cmd
         return cmd
 
     def _begin_step(self, sample: PatternSample) -> None:
         """A new SSP begins: remember its feet and planned window."""
-        stance = sample.support
+        stance = Side(sample.support)
         prev = self.ctx.current
         if prev is not None and not prev.touched:
             self.pending.append(prev)
         self.ctx.current = StepInfo(
             step=sample.step,
-            swing="r" if stance == "l" else "l",
+            swing=stance.other,
             stance=stance,
             t0=sample.segment_t0,
             t1=sample.segment_t1,
@@ -112,7 +135,7 @@ class PhaseMachine:
         cur = ctx.current
         if cur is None or cur.touched or not ctx.swing_touching():
             return
-        glide_s = max(ctx.t - cur.t1, 0.0) if self.current.name == "glide" else 0.0
+        glide_s = max(ctx.t - cur.t1, 0.0) if self.current.extends_step else 0.0
         self._record(cur, glide_s)
 
     def _record(self, info: StepInfo, glide_s: float) -> None:

@@ -11,23 +11,24 @@ from __future__ import annotations
 from eventwalk.phases.base import Command, Phase, PhaseContext
 from eventwalk.phases.common import command_from_sample
 from eventwalk.planning.pattern import PatternSample
+from eventwalk.types import PhaseName
 
 
 class SSP(Phase):
-    name = "SSP"
+    name = PhaseName.SSP
 
     def __init__(self, impact: bool, glide: bool) -> None:
         self.impact = impact
         self.glide = glide
 
     def command(self, ctx: PhaseContext, sample: PatternSample) -> Command:
-        return command_from_sample(sample, "SSP")
+        return command_from_sample(sample, PhaseName.SSP)
 
-    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> str | None:
-        if sample.phase == "SSP":
-            return "impact" if self.impact and ctx.swing_touching() else None
+    def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> PhaseName | None:
+        if sample.phase == PhaseName.SSP:
+            return PhaseName.IMPACT if self.impact and ctx.swing_touching() else None
         # the planned SSP is over
         cur = ctx.current
         if self.glide and cur is not None and not ctx.contact[cur.swing]:
-            return "glide"
-        return "DSP"
+            return PhaseName.GLIDE
+        return PhaseName.DSP

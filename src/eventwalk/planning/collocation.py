@@ -42,8 +42,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.linalg import solveh_banded
 
 from eventwalk.config import CollocationConfig
-
-FloatArray = NDArray[np.float64]
+from eventwalk.types import FloatArray
 
 
 def bspline_basis(u: ArrayLike, deriv: int = 0) -> FloatArray:

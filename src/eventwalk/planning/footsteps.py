@@ -23,11 +23,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from eventwalk.config import GaitConfig
-
-FloatArray = NDArray[np.float64]
+from eventwalk.types import FloatArray
 
 SIDES = ("l", "r")
 

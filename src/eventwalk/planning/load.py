@@ -12,9 +12,9 @@ The right foot's share is ``1 - lambda_l``.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-FloatArray = NDArray[np.float64]
+from eventwalk.types import FloatArray
 
 _SHARE = {"l": 1.0, "r": 0.0, "both": 0.5}
 

@@ -30,14 +30,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from eventwalk.types import GRAVITY
 
-def orbital_energy(x: float, xd: float, pivot: float, z: float, g: float = 9.81) -> float:
+
+def orbital_energy(x: float, xd: float, pivot: float, z: float, g: float = GRAVITY) -> float:
     """``E = xd^2 - (g/z)(x - pivot)^2`` (eq. 7's sides)."""
     return xd * xd - (g / z) * (x - pivot) ** 2
 
 
 def energy_pivot(
-    x: float, xd: float, e_ref: float, z: float, direction: float, g: float = 9.81
+    x: float, xd: float, e_ref: float, z: float, direction: float, g: float = GRAVITY
 ) -> float | None:
     """The pivot ``x_P`` at which the pendulum at ``(x, xd)`` has the energy ``e_ref`` (eq. 7).
 
@@ -71,7 +73,7 @@ class GlideReference:
 
     @classmethod
     def at_end_of_ssp(
-        cls, n_x: float, n_xd: float, n_xp: float, z: float, g: float = 9.81
+        cls, n_x: float, n_xd: float, n_xp: float, z: float, g: float = GRAVITY
     ) -> GlideReference:
         return cls(
             n_x=n_x,
@@ -90,7 +92,7 @@ def glide_foothold(
     xd: float,
     xdd: float,
     k: float,
-    g: float = 9.81,
+    g: float = GRAVITY,
 ) -> tuple[float, float] | None:
     """The modified swing foothold and its velocity, eqs. (7)-(9).
 
@@ -132,7 +134,7 @@ def replan_next_foothold(
     next_x: float,
     next_xd: float,
     k: float,
-    g: float = 9.81,
+    g: float = GRAVITY,
 ) -> float | None:
     """Footstep ``n+1`` from eq. (10), applied like eq. (8).
 

@@ -40,9 +40,10 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from eventwalk.config import CollocationConfig, GaitConfig
 from eventwalk.planning.collocation import CollocationGrid, EndRow, SplineTrajectory
@@ -56,8 +57,7 @@ from eventwalk.planning.three_mass import (
 )
 from eventwalk.planning.timeline import References, Segment, Timeline
 from eventwalk.planning.zmp import PiecewiseLinear
-
-FloatArray = NDArray[np.float64]
+from eventwalk.types import FloatArray
 
 _ZERO3 = np.zeros(3)
 _ZERO3.setflags(write=False)
@@ -66,8 +66,7 @@ _PREVIEW_DT = 0.02
 only through ``exp(-omega (T - t_next))``, about 0.5 %)."""
 
 
-@dataclass(frozen=True, slots=True)
-class PatternSample:
+class PatternSample(NamedTuple):
     """The ideal pattern at one time.
 
     Attributes:
@@ -115,20 +114,6 @@ class PatternSample:
         raise ValueError(f"side must be 'l' or 'r', got {side!r}")
 
 
-_new = object.__new__
-assert PatternSample.__slots__ == (
-    "t", "phase", "step", "zmp", "zmp_height", "cog_pos", "cog_vel", "cog_acc",
-    "foot_pos_left", "foot_vel_left", "foot_acc_left", "foot_pos_right", "foot_vel_right",
-    "foot_acc_right", "load_left", "support", "segment_t0", "segment_t1",
-)  # fmt: skip
-(
-    _set_t, _set_phase, _set_step, _set_zmp, _set_zmp_height, _set_cog_pos, _set_cog_vel,
-    _set_cog_acc, _set_foot_pos_left, _set_foot_vel_left, _set_foot_acc_left,
-    _set_foot_pos_right, _set_foot_vel_right, _set_foot_acc_right, _set_load_left,
-    _set_support, _set_segment_t0, _set_segment_t1,
-) = (getattr(PatternSample, f).__set__ for f in PatternSample.__slots__)  # fmt: skip
-
-
 @dataclass(frozen=True)
 class ThreeMassTerms:
     """The ODE's terms at ``m`` times: ``a``, ``b`` (m,), ``r`` (m, 2), row weights (m,)."""
@@ -169,7 +154,6 @@ class PatternGenerator:
         self.masses = masses
         self.timeline = Timeline(gait, footsteps, left0, right0, t_start)
         self.plan: SplineTrajectory | None = None
-        self.horizon: tuple[float, float] | None = None
 
     # ------------------------------------------------------------------ planning
     @property
@@ -329,7 +313,6 @@ class PatternGenerator:
             **kw,  # type: ignore[arg-type]
         )
         self.plan = plan
-        self.horizon = (t_now, t1)
         return plan, (extra[0] if extra.shape[0] else np.zeros(2))
 
     # ------------------------------------------------------------------ sampling
@@ -358,27 +341,26 @@ class PatternGenerator:
                 lp, lv, la = seg.swing_at(t)
             else:
                 rp, rv, ra = seg.swing_at(t)
-        # the frozen record, built field by field (what its __init__ does, faster)
-        out = _new(PatternSample)
-        _set_t(out, t)
-        _set_phase(out, seg.kind)
-        _set_step(out, seg.step)
-        _set_zmp(out, zmp)
-        _set_zmp_height(out, seg.zp0 + s * (seg.zp1 - seg.zp0))
-        _set_cog_pos(out, np.array((p0, p1, z + self.gait.cog_height)))
-        _set_cog_vel(out, np.array((v0, v1, zd)))
-        _set_cog_acc(out, np.array((a0, a1, zdd)))
-        _set_foot_pos_left(out, lp)
-        _set_foot_vel_left(out, lv)
-        _set_foot_acc_left(out, la)
-        _set_foot_pos_right(out, rp)
-        _set_foot_vel_right(out, rv)
-        _set_foot_acc_right(out, ra)
-        _set_load_left(out, seg.load0 + s * (seg.load1 - seg.load0))
-        _set_support(out, seg.support)
-        _set_segment_t0(out, seg.t0)
-        _set_segment_t1(out, seg.t1)
-        return out
+        return PatternSample(
+            t,
+            seg.kind,
+            seg.step,
+            zmp,
+            seg.zp0 + s * (seg.zp1 - seg.zp0),
+            np.array((p0, p1, z + self.gait.cog_height)),
+            np.array((v0, v1, zd)),
+            np.array((a0, a1, zdd)),
+            lp,
+            lv,
+            la,
+            rp,
+            rv,
+            ra,
+            seg.load0 + s * (seg.load1 - seg.load0),
+            seg.support,
+            seg.t0,
+            seg.t1,
+        )
 
     # ------------------------------------------------------------------ editing (events)
     def set_foothold(self, step: int, pos: ArrayLike) -> None:

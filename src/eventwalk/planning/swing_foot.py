@@ -21,9 +21,9 @@ stays at rest at the end point).
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-FloatArray = NDArray[np.float64]
+from eventwalk.types import FloatArray
 
 _POW6 = np.arange(6.0)
 

@@ -32,11 +32,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from eventwalk.robot.params import RobotParams
-
-FloatArray = NDArray[np.float64]
+from eventwalk.types import GRAVITY, FloatArray
 
 
 @dataclass(frozen=True)
@@ -53,7 +52,7 @@ class ThreeMassParams:
 
     m_body: float
     m_foot: float
-    g: float = 9.81
+    g: float = GRAVITY
     foot_height: float = 0.0
 
     def __post_init__(self) -> None:

@@ -41,15 +41,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from eventwalk.config import GaitConfig
 from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps, other_side
 from eventwalk.planning.load import support_share_left
 from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory, swing_trajectory
 from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
-
-FloatArray = NDArray[np.float64]
+from eventwalk.types import FloatArray
 
 _ZERO2 = np.zeros(2)
 _ZERO2.setflags(write=False)

@@ -22,8 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from eventwalk.config import GaitConfig
-
-FloatArray = NDArray[np.float64]
+from eventwalk.types import FloatArray
 
 
 class PiecewiseLinear:

@@ -40,11 +40,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from eventwalk.config import SimConfig
 from eventwalk.records import CommandRecord, SensorRecord, Wrench
@@ -58,8 +58,7 @@ from eventwalk.robot.model import (
 )
 from eventwalk.robot.params import JOINT_NAMES, N_JOINTS, RobotParams
 from eventwalk.sim.terrain_types import Box
-
-FloatArray = NDArray[np.float64]
+from eventwalk.types import FloatArray
 
 MAX_TILT_DEG = 45.0
 """Upper-body tilt (angle of its z axis from the vertical) beyond which the robot fell."""
@@ -88,8 +87,7 @@ class SimulationDiverged(RuntimeError):
     """Raised by :meth:`Simulator.step` when asked to continue a diverged simulation."""
 
 
-@dataclass(frozen=True, slots=True)
-class GroundTruth:
+class GroundTruth(NamedTuple):
     """Ground-truth state for logging and metrics (never given to the controller).
 
     Attributes:
@@ -113,15 +111,6 @@ class GroundTruth:
     foot_right_rpy: FloatArray
 
 
-# fast construction of the per-cycle frozen records (every field set, as their __init__ does)
-_new = object.__new__
-assert GroundTruth.__slots__ == (
-    "t", "base_pos", "base_rpy", "base_vel", "com", "foot_left", "foot_right",
-    "foot_left_rpy", "foot_right_rpy",
-)  # fmt: skip
-_TRUTH_SET = tuple(getattr(GroundTruth, f).__set__ for f in GroundTruth.__slots__)
-
-
 def mat_to_rpy(mat: ArrayLike) -> FloatArray:
     """Roll, pitch, yaw of a rotation matrix ``Rz(yaw) Ry(pitch) Rx(roll)`` (9 or 3x3)."""
     r00, _, _, r10, _, _, r20, r21, r22 = (
@@ -131,22 +120,6 @@ def mat_to_rpy(mat: ArrayLike) -> FloatArray:
     roll = math.atan2(r21, r22)
     yaw = math.atan2(r10, r00)
     return np.array([roll, pitch, yaw])
-
-
-assert SensorRecord.__slots__ == (
-    "t", "q", "qd", "imu_quat", "imu_gyro", "imu_accel", "ft_left", "ft_right", "sole_left",
-    "sole_right",
-)  # fmt: skip
-_SENSOR_SET = tuple(getattr(SensorRecord, f).__set__ for f in SensorRecord.__slots__)
-assert Wrench.__slots__ == ("force", "torque")
-_set_force, _set_torque = (getattr(Wrench, f).__set__ for f in Wrench.__slots__)
-
-
-def _wrench(force: FloatArray, torque: FloatArray) -> Wrench:
-    w = _new(Wrench)
-    _set_force(w, force)
-    _set_torque(w, torque)
-    return w
 
 
 def surface_height_at(boxes: Sequence[Box], x: float, y: float) -> float:
@@ -336,22 +309,18 @@ class Simulator:
             mujoco.mju_mulQuat(tmp, quat, self._noise_quat[i])  # body-frame rotation error
             quat[:] = tmp
             self._noise_i = i + 1
-        rec = _new(SensorRecord)
-        (
-            set_t, set_q, set_qd, set_quat, set_gyro, set_accel, set_ftl, set_ftr, set_sl,
-            set_sr,
-        ) = _SENSOR_SET  # fmt: skip
-        set_t(rec, float(self.data.time))
-        set_q(rec, sd[self._sl_q])
-        set_qd(rec, sd[self._sl_qd])
-        set_quat(rec, quat)
-        set_gyro(rec, sd[self._sl_gyro])
-        set_accel(rec, sd[self._sl_accel])
-        set_ftl(rec, _wrench(sd[self._sl_lf], sd[self._sl_lt]))
-        set_ftr(rec, _wrench(sd[self._sl_rf], sd[self._sl_rt]))
-        set_sl(rec, sd[self._sl_sole_l])
-        set_sr(rec, sd[self._sl_sole_r])
-        return rec
+        return SensorRecord(
+            float(self.data.time),
+            sd[self._sl_q],
+            sd[self._sl_qd],
+            quat,
+            sd[self._sl_gyro],
+            sd[self._sl_accel],
+            Wrench(sd[self._sl_lf], sd[self._sl_lt]),
+            Wrench(sd[self._sl_rf], sd[self._sl_rt]),
+            sd[self._sl_sole_l],
+            sd[self._sl_sole_r],
+        )
 
     def apply(self, cmd: CommandRecord) -> None:
         """Set the joint position commands (clipped to the hardware ranges by MuJoCo).
@@ -444,17 +413,14 @@ class Simulator:
         lf, rf = self._feet
         ub = self._ub
         xpos, xmat = d.xpos, self._d_xmat
-        out = _new(GroundTruth)
-        (
-            set_t, set_pos, set_rpy, set_vel, set_com, set_fl, set_fr, set_fl_rpy, set_fr_rpy,
-        ) = _TRUTH_SET  # fmt: skip
-        set_t(out, float(d.time))
-        set_pos(out, xpos[ub].copy())
-        set_rpy(out, mat_to_rpy(xmat[ub]))
-        set_vel(out, self._d_qvel[0:3].copy())
-        set_com(out, d.subtree_com[ub].copy())
-        set_fl(out, xpos[lf].copy())
-        set_fr(out, xpos[rf].copy())
-        set_fl_rpy(out, mat_to_rpy(xmat[lf]))
-        set_fr_rpy(out, mat_to_rpy(xmat[rf]))
-        return out
+        return GroundTruth(
+            float(d.time),
+            xpos[ub].copy(),
+            mat_to_rpy(xmat[ub]),
+            self._d_qvel[0:3].copy(),
+            d.subtree_com[ub].copy(),
+            xpos[lf].copy(),
+            xpos[rf].copy(),
+            mat_to_rpy(xmat[lf]),
+            mat_to_rpy(xmat[rf]),
+        )

@@ -1,0 +1,44 @@
+"""The small vocabulary every layer shares: array type, sides, phase names, gravity."""
+
+from __future__ import annotations
+
+from enum import StrEnum
+
+import numpy as np
+from numpy.typing import NDArray
+
+FloatArray = NDArray[np.float64]
+"""A float64 array (vectors in the world frame unless named otherwise)."""
+
+GRAVITY = 9.81
+"""Standard gravity [m/s^2] (the simulator's ``opt.gravity`` is ``(0, 0, -GRAVITY)``)."""
+
+
+class Side(StrEnum):
+    """A foot (or leg). The values are the prefixes of the joint and body names."""
+
+    LEFT = "l"
+    RIGHT = "r"
+
+    @property
+    def other(self) -> Side:
+        """The other foot."""
+        return Side.RIGHT if self is Side.LEFT else Side.LEFT
+
+    @property
+    def sign(self) -> float:
+        """``+1`` for the left foot, ``-1`` for the right (the side's ``y`` direction)."""
+        return 1.0 if self is Side.LEFT else -1.0
+
+
+SIDES = (Side.LEFT, Side.RIGHT)
+"""Both feet, left first (the order of every left/right pair)."""
+
+
+class PhaseName(StrEnum):
+    """The walking phases of the state machine (paper Figs. 3-5)."""
+
+    DSP = "DSP"
+    SSP = "SSP"
+    IMPACT = "impact"
+    GLIDE = "glide"
