@@ -36,6 +36,7 @@ import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -44,31 +45,39 @@ from scipy.linalg import solveh_banded
 from eventwalk.config import CollocationConfig
 from eventwalk.types import FloatArray
 
+T = TypeVar("T", float, FloatArray)
+
+
+def basis_columns(u: T, deriv: int = 0) -> tuple[T, T, T, T]:
+    """The four non-zero uniform cubic B-spline basis values at ``u in [0, 1]`` (module
+    doc), a float or an array (the same arithmetic); derivatives with respect to ``u``
+    (divide by ``h^deriv`` for time)."""
+    if deriv == 0:
+        w = 1.0 - u
+        u2 = u * u
+        u3 = u2 * u
+        return (
+            w * w * w / 6.0, (3.0 * u3 - 6.0 * u2 + 4.0) / 6.0,
+            (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) / 6.0, u3 / 6.0,
+        )  # fmt: skip
+    if deriv == 1:
+        w = 1.0 - u
+        u2 = u * u
+        return (
+            (-w * w) / 2.0, (3.0 * u2 - 4.0 * u) / 2.0, (-3.0 * u2 + 2.0 * u + 1.0) / 2.0,
+            u2 / 2.0,
+        )  # fmt: skip
+    if deriv == 2:
+        return 1.0 - u, 3.0 * u - 2.0, 1.0 - 3.0 * u, u
+    if deriv == 3:
+        one = u * 0.0 + 1.0
+        return -one, 3.0 * one, -3.0 * one, one
+    raise ValueError(f"deriv must be 0..3, got {deriv}")
+
 
 def bspline_basis(u: ArrayLike, deriv: int = 0) -> FloatArray:
-    """The four non-zero uniform cubic B-spline basis values at ``u in [0, 1]``.
-
-    Derivatives are with respect to ``u`` (divide by ``h^deriv`` for time). Shape
-    ``shape(u) + (4,)``.
-    """
-    ua = np.asarray(u, dtype=np.float64)
-    if deriv == 0:
-        w = 1.0 - ua
-        u2 = ua * ua
-        u3 = u2 * ua
-        cols = (w * w * w, 3.0 * u3 - 6.0 * u2 + 4.0, -3.0 * u3 + 3.0 * u2 + 3.0 * ua + 1.0, u3)
-        return np.stack(cols, axis=-1) / 6.0
-    if deriv == 1:
-        w = 1.0 - ua
-        u2 = ua * ua
-        cols = (-w * w, 3.0 * u2 - 4.0 * ua, -3.0 * u2 + 2.0 * ua + 1.0, u2)
-        return np.stack(cols, axis=-1) / 2.0
-    if deriv == 2:
-        return np.stack((1.0 - ua, 3.0 * ua - 2.0, 1.0 - 3.0 * ua, ua), axis=-1)
-    if deriv == 3:
-        one = np.ones_like(ua)
-        return np.stack((-one, 3.0 * one, -3.0 * one, one), axis=-1)
-    raise ValueError(f"deriv must be 0..3, got {deriv}")
+    """:func:`basis_columns` at the points ``u``, shape ``shape(u) + (4,)``."""
+    return np.stack(basis_columns(np.asarray(u, dtype=np.float64), deriv), axis=-1)
 
 
 class SplineTrajectory:
@@ -121,18 +130,14 @@ class SplineTrajectory:
             j, u = n - 1, 1.0
         else:
             u = s - j
-        w = 1.0 - u
-        u2 = u * u
-        u3 = u2 * u
         ih = self._inv_h
         ih2 = ih * ih
+        b0, b1, b2 = basis_columns(u, 0), basis_columns(u, 1), basis_columns(u, 2)
         M = np.array(
             (
-                w * w * w / 6.0, (3.0 * u3 - 6.0 * u2 + 4.0) / 6.0,
-                (-3.0 * u3 + 3.0 * u2 + 3.0 * u + 1.0) / 6.0, u3 / 6.0,
-                -0.5 * w * w * ih, (1.5 * u2 - 2.0 * u) * ih,
-                (-1.5 * u2 + u + 0.5) * ih, 0.5 * u2 * ih,
-                w * ih2, (3.0 * u - 2.0) * ih2, (1.0 - 3.0 * u) * ih2, u * ih2,
+                b0[0], b0[1], b0[2], b0[3],
+                b1[0] * ih, b1[1] * ih, b1[2] * ih, b1[3] * ih,
+                b2[0] * ih2, b2[1] * ih2, b2[2] * ih2, b2[3] * ih2,
             )
         ).reshape(3, 4)  # fmt: skip
         # ``.dot`` computes the same product as ``@`` (one BLAS call), with less overhead
@@ -173,28 +178,6 @@ def _add_row(
 # the 10 upper entries (i <= m) of a 4x4 row outer product, and their band row 3 - (m - i)
 _ROW_I, _ROW_M = np.triu_indices(4)
 _ROW_BAND = 3 - (_ROW_M - _ROW_I)
-
-
-def _basis_at(u: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """The basis values and their first two u-derivatives at one ``u`` (scalar arithmetic)."""
-    w = 1.0 - u
-    u2 = u * u
-    u3 = u2 * u
-    return (
-        np.array(
-            (w * w * w / 6, (3 * u3 - 6 * u2 + 4) / 6, (-3 * u3 + 3 * u2 + 3 * u + 1) / 6, u3 / 6)
-        ),
-        np.array((-0.5 * w * w, 1.5 * u2 - 2 * u, -1.5 * u2 + u + 0.5, 0.5 * u2)),
-        np.array((w, 3 * u - 2, 1 - 3 * u, u)),
-    )
-
-
-def _misalignment(d: FloatArray, h: FloatArray) -> FloatArray:
-    """Weighted count of the offsets ``d`` (earliest first) that are off the knots ``k h``."""
-    frac = d[None, :] / h[:, None]
-    off = np.abs(frac - np.round(frac)) > 1e-6
-    out: FloatArray = off @ (0.5 ** np.arange(d.size))
-    return out
 
 
 def _aligned_grid(
@@ -435,7 +418,7 @@ class CollocationGrid:
                 raise ValueError(f"boundary value of size {xa.size} for {k} right-hand sides")
             return np.full(k, xa[0])
 
-        N0, N1, N2 = _basis_at(self.u0)
+        N0, N1, N2 = (np.array(basis_columns(self.u0, d)) for d in (0, 1, 2))
 
         if acc0 is not None:
             wa = bw if acc_weight is None else acc_weight
