@@ -120,7 +120,7 @@ def test_set_foothold_propagates_the_height() -> None:
     assert np.abs(np.diff(zdd)).max() < 1e-2  # C2
     np.testing.assert_allclose(np.gradient(z, t)[5:-5], zd[5:-5], atol=1e-5)
     assert dsp.blend_t1 == pytest.approx(dsp.t1 + GAIT.t_ssp)
-    zs, zds, zdds = tl.support_height_scalar(float(t[700]))
+    zs, zds, zdds = tl.support_height(float(t[700]))
     assert (zs, zds, zdds) == pytest.approx((z[700], zd[700], zdd[700]))
     ssp_next = [s for s in tl.segments if s.kind == "SSP" and s.step == k + 1][0]
     assert ssp_next.zp0 == pytest.approx(-0.03)

@@ -333,7 +333,7 @@ class PatternGenerator:
             d0, d1 = seg.dzmp.tolist()
             zmp = np.array((z0 + s * d0, z1 + s * d1))
         (p0, p1), (v0, v1), (a0, a1) = plan.state_rows(t).tolist()
-        z, zd, zdd = tl.support_height_scalar(t)
+        z, zd, zdd = tl.support_height(t)
         lp, lv, la = seg.left, _ZERO3, _ZERO3
         rp, rv, ra = seg.right, _ZERO3, _ZERO3
         if seg.kind == "SSP":

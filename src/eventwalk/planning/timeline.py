@@ -39,6 +39,7 @@ from __future__ import annotations
 from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any, TypeVar, overload
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -155,15 +156,26 @@ class References:
     load_left: FloatArray
 
 
-def _smoothstep(s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``q = 10 s^3 - 15 s^4 + 6 s^5`` and its first two derivatives, ``s`` clipped to [0,1]."""
-    inside = (s > 0.0) & (s < 1.0)
-    s = np.clip(s, 0.0, 1.0)
+def _clip01(s: float) -> float:
+    return min(max(s, 0.0), 1.0)
+
+
+def _clip01_array(s: FloatArray) -> FloatArray:
+    return np.clip(s, 0.0, 1.0)
+
+
+T = TypeVar("T", float, FloatArray)
+
+
+def _smoothstep(s: T) -> tuple[T, T, T]:
+    """``q = 10 s^3 - 15 s^4 + 6 s^5`` and its first two derivatives at ``s`` in [0, 1] (a
+    float or an array: the same arithmetic)."""
     s2 = s * s
-    q = s2 * s * (10.0 - 15.0 * s + 6.0 * s2)
-    dq = np.where(inside, 30.0 * s2 * (1.0 - s) ** 2, 0.0)
-    ddq = np.where(inside, 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s), 0.0)
-    return q, dq, ddq
+    return (
+        s2 * s * (10.0 - 15.0 * s + 6.0 * s2),
+        30.0 * s2 * (1.0 - s) ** 2,
+        60.0 * s * (1.0 - s) * (1.0 - 2.0 * s),
+    )
 
 
 class Timeline:
@@ -329,36 +341,35 @@ class Timeline:
             raise ValueError(f"no step {step}")
         return end
 
-    def support_height(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """``z_s``, ``zd_s``, ``zdd_s`` at ``t`` (module doc), shape of ``t``."""
-        ta = np.asarray(t, dtype=np.float64)
-        z = np.full(ta.shape, self.base_height)
-        zd = np.zeros(ta.shape)
-        zdd = np.zeros(ta.shape)
+    @overload
+    def support_height(self, t: float) -> tuple[float, float, float]: ...
+
+    @overload
+    def support_height(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]: ...
+
+    def support_height(
+        self, t: float | FloatArray
+    ) -> tuple[float, float, float] | tuple[FloatArray, FloatArray, FloatArray]:
+        """``z_s``, ``zd_s``, ``zdd_s`` at ``t`` (module doc): floats for a float, arrays of
+        the shape of ``t`` for an array (the same arithmetic)."""
+        z: Any
+        zd: Any
+        zdd: Any
+        clip: Any
+        if isinstance(t, float):
+            tt: Any = t
+            z, zd, zdd = self.base_height, 0.0, 0.0
+            clip = _clip01
+        else:
+            tt = np.asarray(t, dtype=np.float64)
+            z, zd, zdd = np.full(tt.shape, self.base_height), np.zeros(tt.shape), np.zeros(tt.shape)
+            clip = _clip01_array
         for t0, t1, dz in self._blends:
             d = t1 - t0
-            q, dq, ddq = _smoothstep((ta - t0) / d)
+            q, dq, ddq = _smoothstep(clip((tt - t0) / d))
             z = z + dz * q
             zd = zd + (dz / d) * dq
             zdd = zdd + (dz / (d * d)) * ddq
-        return z, zd, zdd
-
-    def support_height_scalar(self, t: float) -> tuple[float, float, float]:
-        """Fast scalar :meth:`support_height`."""
-        z = self.base_height
-        zd = zdd = 0.0
-        for t0, t1, dz in self._blends:
-            if t <= t0:
-                continue
-            d = t1 - t0
-            if t >= t1:
-                z += dz
-                continue
-            s = (t - t0) / d
-            s2 = s * s
-            z += dz * s2 * s * (10.0 - 15.0 * s + 6.0 * s2)
-            zd += dz / d * 30.0 * s2 * (1.0 - s) ** 2
-            zdd += dz / (d * d) * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s)
         return z, zd, zdd
 
     def evaluate(self, t: ArrayLike) -> References:
