@@ -23,6 +23,7 @@ from eventwalk.control.kinematics import matrix_to_quat, rot_y, rpy_to_matrix
 from eventwalk.records import SensorRecord, Wrench
 from eventwalk.robot.model import compile_model, joint_slice, sensor_slices, standing_pose
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
+from eventwalk.sim.scene import compile_scene
 
 P = RobotParams()
 I3 = np.eye(3)
@@ -248,7 +249,7 @@ def test_estimate_of_the_robot_standing_in_mujoco() -> None:
     The MuJoCo force/torque sensors give the wrench of the parent on the foot; the record
     convention is the foot's on the leg, so the readings are negated (the simulator's job).
     """
-    model = compile_model(P)
+    model = compile_scene(P)
     data = mujoco.MjData(model)
     base, quat, q = standing_pose(P, knee=0.3)
     data.qpos[:3], data.qpos[3:7], data.qpos[7:] = base, quat, q

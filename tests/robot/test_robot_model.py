@@ -22,14 +22,15 @@ from eventwalk.robot.model import (
     standing_pose,
 )
 from eventwalk.robot.params import JOINT_AXIS, JOINT_NAMES, RobotParams, base_joint
-from eventwalk.sim.terrain_types import Box
+from eventwalk.sim.scene import compile_scene
 
 P = RobotParams()
 
 
 @pytest.fixture(scope="module")
 def model() -> mujoco.MjModel:
-    return compile_model(P)
+    """The robot in the simulation's scene (on the ground plane)."""
+    return compile_scene(P)
 
 
 def forward(model: mujoco.MjModel, q: np.ndarray | None = None) -> mujoco.MjData:
@@ -213,25 +214,6 @@ def test_only_soles_touch_when_standing(model: mujoco.MjModel) -> None:
         assert int(g1) in soles or int(g2) in soles
 
 
-def test_terrain_boxes_become_static_world_geoms() -> None:
-    boxes = (Box((-1.0, -0.6, 0.0), (0.9, 0.6, 0.05)), Box((1.5, -0.6, 0.0), (1.8, 0.6, 0.03), 0.4))
-    m = compile_model(P, boxes)
-    for i, b in enumerate(boxes):
-        g = m.geom(f"terrain_{i}")
-        assert g.bodyid[0] == 0 and g.type[0] == mujoco.mjtGeom.mjGEOM_BOX
-        np.testing.assert_allclose(g.pos, b.center)
-        np.testing.assert_allclose(g.size, b.half_size)
-        assert g.friction[0] == pytest.approx(b.friction)
-        assert g.contype[0] == 0 and g.conaffinity[0] == 1 and g.priority[0] == 1
-    ground = m.geom("ground")
-    assert ground.type[0] == mujoco.mjtGeom.mjGEOM_PLANE and ground.pos[2] == 0.0
-    assert ground.priority[0] == 1
-    for g in range(m.ngeom):
-        if m.geom_bodyid[g] != 0:
-            assert m.geom_conaffinity[g] == 0
-            assert m.geom_priority[g] == 0
-
-
 def test_sensors_and_slices(model: mujoco.MjModel) -> None:
     sl = sensor_slices(model)
     assert len(sl) == model.nsensor
@@ -251,7 +233,7 @@ def test_sensors_and_slices(model: mujoco.MjModel) -> None:
 
 
 def test_build_mjcf_is_generated_xml() -> None:
-    text = build_mjcf(P, (Box((0, 0, 0), (1, 1, 0.1)),), physics_dt=0.001)
+    text = build_mjcf(P, physics_dt=0.001)
     root = ET.fromstring(text)
     assert root.tag == "mujoco"
     option = root.find("option")

@@ -1,9 +1,11 @@
 """The MuJoCo model of the Lola-like humanoid, generated from :class:`RobotParams`.
 
-:func:`build_mjcf` writes the MJCF XML (with :mod:`xml.etree`) from the parameter set and the
-terrain boxes; :func:`compile_model` compiles it. The conventions are those of
-:mod:`eventwalk.robot.params`: x forward, y left, z up, every body frame aligned with the
-world in the zero pose, joint angles right-handed about the body axes.
+:func:`build_mjcf` writes the MJCF XML (with :mod:`xml.etree`) of the robot from the
+parameter set; :func:`compile_model` compiles it (the controller's own kinematic model). The
+ground, the light and the terrain boxes are the simulation's scene (:mod:`eventwalk.sim.scene`).
+The conventions are those of :mod:`eventwalk.robot.params`: x forward, y left, z up, every
+body frame aligned with the world in the zero pose, joint angles right-handed about the body
+axes.
 
 Kinematic tree (body: joints)::
 
@@ -73,7 +75,7 @@ from eventwalk.robot.params import (
     base_joint,
     hardware_range_deg,
 )
-from eventwalk.sim.terrain_types import Box
+from eventwalk.types import GRAVITY
 
 SIDES = ("l", "r")
 SOLIMP = (0.5, 0.95, 0.001, 0.5, 2.0)
@@ -444,16 +446,12 @@ def _sensors(root: ET.Element) -> None:
     ET.SubElement(sen, "accelerometer", name="imu_accel", site="imu")
 
 
-def build_mjcf(
-    params: RobotParams,
-    terrain_boxes: Sequence[Box] = (),
-    physics_dt: float = DEFAULT_PHYSICS_DT,
-) -> str:
-    """The MJCF XML of the robot standing straight on the ground plane, plus terrain boxes.
+def robot_mjcf(params: RobotParams, physics_dt: float = DEFAULT_PHYSICS_DT) -> ET.Element:
+    """The MJCF tree of the robot alone (no ground, light or terrain: the simulation's scene,
+    :mod:`eventwalk.sim.scene`, adds those), standing straight at the world origin.
 
     Args:
         params: the robot's parameter set.
-        terrain_boxes: static boxes added to the world (ground plane ``z = 0`` is always there).
         physics_dt: the physics time step (``SimConfig.physics_dt``) [s].
     """
     p = params
@@ -465,15 +463,9 @@ def build_mjcf(
         timestep=_f(physics_dt),
         integrator="implicitfast",
         cone="elliptic",
-        gravity="0 0 -9.81",
+        gravity=_f(0.0, 0.0, -GRAVITY),
     )
     ET.SubElement(root, "size", memory="8M")
-    vis = ET.SubElement(root, "visual")
-    ET.SubElement(vis, "global", offwidth="1920", offheight="1080")
-    ET.SubElement(vis, "quality", shadowsize="2048")
-
-    solref = _f(p.contact_timeconst, p.contact_dampratio)
-    solimp = _f(*SOLIMP)
     default = ET.SubElement(root, "default")
     ET.SubElement(
         default,
@@ -482,105 +474,36 @@ def build_mjcf(
         conaffinity="0",
         condim="3",
         friction=_f(p.friction, 0.005, 0.0001),
-        solref=solref,
-        solimp=solimp,
+        solref=_f(p.contact_timeconst, p.contact_dampratio),
+        solimp=_f(*SOLIMP),
     )
     sole = ET.SubElement(default, "default", {"class": "sole"})
     ET.SubElement(sole, "geom", rgba="0.15 0.15 0.15 1")
-    world_cls = ET.SubElement(default, "default", {"class": "world"})
-    ET.SubElement(
-        world_cls, "geom", contype="0", conaffinity="1", priority="1", solref=solref, solimp=solimp
-    )
-
-    asset = ET.SubElement(root, "asset")
-    ET.SubElement(
-        asset,
-        "texture",
-        name="grid",
-        type="2d",
-        builtin="checker",
-        width="512",
-        height="512",
-        rgb1="0.55 0.6 0.65",
-        rgb2="0.45 0.5 0.55",
-    )
-    ET.SubElement(
-        asset,
-        "material",
-        name="grid",
-        texture="grid",
-        texrepeat="2 2",
-        texuniform="true",
-        reflectance="0.0",
-    )
-    ET.SubElement(
-        asset,
-        "texture",
-        name="sky",
-        type="skybox",
-        builtin="gradient",
-        rgb1="0.7 0.8 0.95",
-        rgb2="0.2 0.25 0.35",
-        width="256",
-        height="256",
-    )
-    ET.SubElement(asset, "material", name="terrain", rgba="0.75 0.6 0.45 1")
-
     world = ET.SubElement(root, "worldbody")
-    ET.SubElement(
-        world,
-        "light",
-        name="sun",
-        pos="2 -2 5",
-        dir="-0.3 0.3 -1",
-        directional="true",
-        castshadow="true",
-        diffuse="0.7 0.7 0.7",
-    )
-    ET.SubElement(
-        world,
-        "geom",
-        {
-            "name": "ground",
-            "class": "world",
-            "type": "plane",
-            "size": "0 0 0.5",
-            "material": "grid",
-            "friction": _f(p.friction, 0.005, 0.0001),
-        },
-    )
-    for i, box in enumerate(terrain_boxes):
-        ET.SubElement(
-            world,
-            "geom",
-            {
-                "name": f"terrain_{i}",
-                "class": "world",
-                "type": "box",
-                "pos": _f(*box.center),
-                "size": _f(*box.half_size),
-                "material": "terrain",
-                "friction": _f(box.friction, 0.005, 0.0001),
-            },
-        )
     _upper_body(world, p)
     _actuators(root, p)
     _sensors(root)
+    return root
+
+
+def build_mjcf(params: RobotParams, physics_dt: float = DEFAULT_PHYSICS_DT) -> str:
+    """The MJCF XML of the robot alone (:func:`robot_mjcf`)."""
+    root = robot_mjcf(params, physics_dt)
     ET.indent(root)
     return ET.tostring(root, encoding="unicode")
 
 
-def compile_model(
-    params: RobotParams,
-    terrain_boxes: Sequence[Box] = (),
-    physics_dt: float = DEFAULT_PHYSICS_DT,
-) -> mujoco.MjModel:
-    """Compile :func:`build_mjcf`'s XML; checks the joint order against ``JOINT_NAMES``."""
-    model = mujoco.MjModel.from_xml_string(build_mjcf(params, terrain_boxes, physics_dt))
+def check_joint_order(model: mujoco.MjModel) -> mujoco.MjModel:
+    """``model`` after checking its joint and actuator order against ``JOINT_NAMES``."""
     names = tuple(model.joint(i).name for i in range(1, model.njnt))
     if names != JOINT_NAMES or model.nu != 2 * len(JOINT_NAMES):
         raise RuntimeError(f"model joint order {names} differs from JOINT_NAMES")
     return model
+
+
+def compile_model(params: RobotParams, physics_dt: float = DEFAULT_PHYSICS_DT) -> mujoco.MjModel:
+    """Compile the robot alone (:func:`build_mjcf`): the controller's kinematic model."""
+    return check_joint_order(mujoco.MjModel.from_xml_string(build_mjcf(params, physics_dt)))
 
 
 # -- queries ------------------------------------------------------------------------------

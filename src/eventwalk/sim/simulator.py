@@ -1,7 +1,8 @@
 """The MuJoCo simulation of the robot behind the controller's records interface.
 
 :class:`Simulator` owns an ``MjModel``/``MjData`` pair built by
-:func:`eventwalk.robot.model.compile_model`. The controller sees only
+:func:`eventwalk.sim.scene.compile_scene` (the robot on the ground and the terrain). The
+controller sees only
 :meth:`Simulator.read_sensors` (a :class:`~eventwalk.records.SensorRecord`, made from
 ``data.sensordata`` alone) and talks back through :meth:`Simulator.apply`
 (a :class:`~eventwalk.records.CommandRecord`); :meth:`Simulator.truth` is ground truth for
@@ -50,13 +51,13 @@ from eventwalk.config import SimConfig
 from eventwalk.records import CommandRecord, SensorRecord, Wrench
 from eventwalk.robot.model import (
     SIDES,
-    compile_model,
     joint_slice,
     sensor_slices,
     sole_geom_names,
     standing_pose,
 )
 from eventwalk.robot.params import JOINT_NAMES, N_JOINTS, RobotParams
+from eventwalk.sim.scene import compile_scene
 from eventwalk.sim.terrain_types import Box
 from eventwalk.types import FloatArray
 
@@ -152,7 +153,7 @@ class Simulator:
         self.sim = sim
         self.terrain_boxes = tuple(terrain_boxes)
         self.seed = seed
-        self.model = compile_model(params, self.terrain_boxes, sim.physics_dt)
+        self.model = compile_scene(params, self.terrain_boxes, sim.physics_dt)
         self.data = mujoco.MjData(self.model)
         m = self.model
 
@@ -172,7 +173,7 @@ class Simulator:
         self._sl_gyro = sl["imu_gyro"]
         self._sl_accel = sl["imu_accel"]
 
-        # state layout (compile_model checked the joint order)
+        # state layout (compile_scene checked the joint order)
         self._qadr = np.array([m.joint(n).qposadr[0] for n in JOINT_NAMES])
         self._actadr = np.array([m.actuator(n).actadr[0] for n in JOINT_NAMES])
         self._filtered = self._actadr >= 0

@@ -1,7 +1,7 @@
 """The one terrain primitive the model builder understands: an axis-aligned static box.
 
 :mod:`eventwalk.sim.terrain` builds scenarios (platforms, drops, obstacles) as tuples of
-:class:`Box`; :func:`eventwalk.robot.model.build_mjcf` adds each as a static box geom to the
+:class:`Box`; :func:`eventwalk.sim.scene.build_scene` adds each as a static box geom to the
 world, next to the ground plane ``z = 0`` that is always there.
 """
 
@@ -30,7 +30,7 @@ class Box:
 
     ``friction`` is the sliding friction coefficient of contacts with this box: the terrain's
     value is the one used (the world geoms have the higher contact priority, see
-    :func:`eventwalk.robot.model.build_mjcf`). Any 3-sequence is accepted for the corners and
+    :func:`eventwalk.sim.scene.build_scene`). Any 3-sequence is accepted for the corners and
     stored as a tuple of floats, so boxes compare and hash by value.
     """
 
