@@ -302,6 +302,19 @@ def _upper(g: _Geom, q_upper: Mapping[str, float] | ArrayLike | None) -> list[fl
     return q
 
 
+def _clip(
+    q: list[float], idx: Sequence[int], lo: list[float], hi: list[float], limited: list[int]
+) -> None:
+    """Clip ``q[i]`` for ``i`` in ``idx`` into ``[lo[i], hi[i]]``; append the clipped ``i``."""
+    for i in idx:
+        if q[i] < lo[i]:
+            q[i] = lo[i]
+            limited.append(i)
+        elif q[i] > hi[i]:
+            q[i] = hi[i]
+            limited.append(i)
+
+
 def solve(
     params: RobotParams,
     body_pos: ArrayLike,
@@ -342,13 +355,7 @@ def solve(
         q = g.default_q.copy()  # its upper-body joints are inside their ranges
     else:
         q = _upper(g, q_upper)
-        for i in _UPPER_IDX:
-            if q[i] < lo[i]:
-                q[i] = lo[i]
-                limited.append(i)
-            elif q[i] > hi[i]:
-                q[i] = hi[i]
-                limited.append(i)
+        _clip(q, _UPPER_IDX, lo, hi, limited)
     q[_ITL] = float(toe_left)
     q[_ITR] = float(toe_right)
     rp, hip_l, hip_r = _pelvis(g, body_pos, body_rot, q[0], q[1])
@@ -359,13 +366,7 @@ def solve(
         limited.append(il + 3)
     if not ok_r:
         limited.append(ir + 3)
-    for i in _LEG_JOINT_IDX:
-        if q[i] < lo[i]:
-            q[i] = lo[i]
-            limited.append(i)
-        elif q[i] > hi[i]:
-            q[i] = hi[i]
-            limited.append(i)
+    _clip(q, _LEG_JOINT_IDX, lo, hi, limited)
     names = tuple(JOINT_NAMES[i] for i in sorted(set(limited))) if limited else ()
     return IKResult(np.array(q), bool(limited), names, ok_l and ok_r)
 

@@ -36,7 +36,7 @@ import functools
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -300,20 +300,8 @@ class CollocationGrid:
         return self.n + 3
 
     def solve(
-        self,
-        a: ArrayLike,
-        b: ArrayLike,
-        r: ArrayLike,
-        x0: ArrayLike,
-        v0: ArrayLike,
-        *,
-        weights: ArrayLike | None = None,
-        acc0: ArrayLike | None = None,
-        acc_weight: float | None = None,
-        x1: ArrayLike | None = None,
-        v1: ArrayLike | None = None,
-        end_rows: Sequence[EndRow] = (),
-        free: ArrayLike | None = None,
+        self, a: ArrayLike, b: ArrayLike, r: ArrayLike, x0: ArrayLike, v0: ArrayLike,
+        **rows: Any,
     ) -> SplineTrajectory:
         """Least-squares collocation solution (module doc).
 
@@ -321,6 +309,7 @@ class CollocationGrid:
             a, b: ODE coefficients at :attr:`points`, shape ``(m,)``.
             r: right sides at :attr:`points`, ``(m,)`` or ``(m, k)``.
             x0, v0: hard initial position and velocity (scalar or ``(k,)``).
+            rows: the keyword options of :meth:`solve_free`:
             weights: per-point row weights ``(m,)`` (default 1).
             acc0: optional soft initial acceleration ``(k,)``, weight ``acc_weight``
                 (default ``boundary_weight``).
@@ -339,20 +328,7 @@ class CollocationGrid:
             numpy.linalg.LinAlgError: the rows do not determine the spline (e.g. one point
                 per interval and no terminal row).
         """
-        return self.solve_free(
-            a,
-            b,
-            r,
-            x0,
-            v0,
-            weights=weights,
-            acc0=acc0,
-            acc_weight=acc_weight,
-            x1=x1,
-            v1=v1,
-            end_rows=end_rows,
-            free=free,
-        )[0]
+        return self.solve_free(a, b, r, x0, v0, **rows)[0]
 
     def solve_free(
         self,
@@ -519,4 +495,4 @@ def solve_bvp(
     keyword arguments go to :meth:`CollocationGrid.solve`."""
     grid = CollocationGrid(t0, t1, config)
     ts = grid.points
-    return grid.solve(_evaluate(a, ts), _evaluate(b, ts), r(ts), x0, v0, **kwargs)  # type: ignore[arg-type]
+    return grid.solve(_evaluate(a, ts), _evaluate(b, ts), r(ts), x0, v0, **kwargs)
