@@ -38,7 +38,7 @@ from eventwalk.records import SensorRecord, Wrench
 from eventwalk.robot.params import N_JOINTS, RobotParams
 from eventwalk.types import GRAVITY, SIDES, Side
 
-Stance = Literal["l", "r", "both"]
+Stance = Side | Literal["both"]
 """The feet taken as fixed: a :class:`~eventwalk.types.Side` or ``"both"``."""
 
 __all__ = [
@@ -347,10 +347,10 @@ class StateEstimator:
         if q.shape != (N_JOINTS,):
             raise ValueError(f"sensors.q has shape {q.shape}, expected ({N_JOINTS},)")
         al, rl, ar, rr = forward_feet(p, q, (0.0, 0.0, 0.0), rot)  # base at the origin
-        if stance == "l":
+        if stance == Side.LEFT:
             x, y, z = _vec3(stance_anchor[Side.LEFT])
             base = (x - al[0], y - al[1], z - al[2])
-        elif stance == "r":
+        elif stance == Side.RIGHT:
             x, y, z = _vec3(stance_anchor[Side.RIGHT])
             base = (x - ar[0], y - ar[1], z - ar[2])
         elif stance == "both":

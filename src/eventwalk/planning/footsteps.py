@@ -26,18 +26,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eventwalk.config import GaitConfig
-from eventwalk.types import FloatArray
-
-SIDES = ("l", "r")
+from eventwalk.types import FloatArray, Side
 
 
-def other_side(side: str) -> str:
-    """``'l'`` <-> ``'r'``."""
-    if side == "l":
-        return "r"
-    if side == "r":
-        return "l"
-    raise ValueError(f"side must be 'l' or 'r', got {side!r}")
+def other_side(side: Side | str) -> Side:
+    """The other foot (a side's value ``'l'``/``'r'`` is accepted)."""
+    return Side(side).other
 
 
 def as_point(p: ArrayLike, name: str = "point") -> FloatArray:
@@ -55,18 +49,22 @@ class Footstep:
 
     Attributes:
         index: the step number (0 = the first step taken).
-        side: ``'l'`` or ``'r'``, the foot that is placed (it swings in this step's SSP).
+        side: the foot that is placed (it swings in this step's SSP); ``'l'``/``'r'`` are
+            accepted and stored as the :class:`~eventwalk.types.Side`.
         pos: (3,) ground point under the ankle axis, world frame; ``pos[2]`` is the ground
             height. Stored as a read-only copy.
     """
 
     index: int
-    side: str
+    side: Side
     pos: FloatArray
 
     def __post_init__(self) -> None:
-        if self.side not in SIDES:
-            raise ValueError(f"Footstep.side must be 'l' or 'r', got {self.side!r}")
+        try:
+            side = Side(self.side)
+        except ValueError:
+            raise ValueError(f"Footstep.side must be 'l' or 'r', got {self.side!r}") from None
+        object.__setattr__(self, "side", side)
         object.__setattr__(self, "pos", as_point(self.pos, "Footstep.pos"))
 
     def with_pos(self, pos: ArrayLike) -> Footstep:
@@ -75,7 +73,7 @@ class Footstep:
 
     def __repr__(self) -> str:
         x, y, z = (float(v) for v in self.pos)
-        return f"Footstep({self.index}, {self.side!r}, ({x:.4f}, {y:.4f}, {z:.4f}))"
+        return f"Footstep({self.index}, {self.side.value!r}, ({x:.4f}, {y:.4f}, {z:.4f}))"
 
 
 def plan_straight(gait: GaitConfig, left0: ArrayLike, right0: ArrayLike) -> list[Footstep]:
@@ -91,12 +89,12 @@ def plan_straight(gait: GaitConfig, left0: ArrayLike, right0: ArrayLike) -> list
     cy = 0.5 * (lf[1] + rf[1])
     z0 = 0.5 * (lf[2] + rf[2])
     half_w = 0.5 * gait.step_width
-    lateral = {"l": cy + half_w, "r": cy - half_w}
+    lateral = {Side.LEFT: cy + half_w, Side.RIGHT: cy - half_w}
     length = gait.step_length
 
     steps: list[Footstep] = []
     x = cx + 0.5 * length
-    side = "r"
+    side = Side.RIGHT
     steps.append(Footstep(0, side, np.array([x, lateral[side], z0])))
     for k in range(1, gait.n_steps + 1):
         side = other_side(side)

@@ -57,7 +57,7 @@ from eventwalk.planning.three_mass import (
 )
 from eventwalk.planning.timeline import References, Segment, Timeline
 from eventwalk.planning.zmp import PiecewiseLinear
-from eventwalk.types import FloatArray
+from eventwalk.types import FloatArray, Side
 
 _ZERO3 = np.zeros(3)
 _ZERO3.setflags(write=False)
@@ -80,7 +80,7 @@ class PatternSample(NamedTuple):
         foot_pos_left ... foot_acc_right: (3,) the ankles' ground points, world frame (the
             controller adds the ankle height).
         load_left: left foot's load share in [0, 1].
-        support: ``"both"``, ``"l"`` or ``"r"``.
+        support: ``"both"`` or the stance :class:`~eventwalk.types.Side`.
         segment_t0, segment_t1: the running timeline segment's window (e.g. the planned SSP).
 
     Arrays may be shared between samples: they are read-only or fresh.
@@ -107,11 +107,9 @@ class PatternSample(NamedTuple):
 
     def foot(self, side: str) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Position, velocity, acceleration of foot ``side`` ('l' or 'r')."""
-        if side == "l":
+        if Side(side) is Side.LEFT:
             return self.foot_pos_left, self.foot_vel_left, self.foot_acc_left
-        if side == "r":
-            return self.foot_pos_right, self.foot_vel_right, self.foot_acc_right
-        raise ValueError(f"side must be 'l' or 'r', got {side!r}")
+        return self.foot_pos_right, self.foot_vel_right, self.foot_acc_right
 
 
 @dataclass(frozen=True)
@@ -337,7 +335,7 @@ class PatternGenerator:
         lp, lv, la = seg.left, _ZERO3, _ZERO3
         rp, rv, ra = seg.right, _ZERO3, _ZERO3
         if seg.kind == "SSP":
-            if seg.swing == "l":
+            if seg.swing is Side.LEFT:
                 lp, lv, la = seg.swing_at(t)
             else:
                 rp, rv, ra = seg.swing_at(t)

@@ -49,7 +49,7 @@ from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps, ot
 from eventwalk.planning.load import support_share_left
 from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory, swing_trajectory
 from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
-from eventwalk.types import FloatArray
+from eventwalk.types import FloatArray, Side
 
 _ZERO2 = np.zeros(2)
 _ZERO2.setflags(write=False)
@@ -93,9 +93,9 @@ class Segment:
     step: int
     ramp_t1: float
     blend_t1: float = 0.0
-    stance: str = "both"
-    previous: str = "both"
-    swing: str | None = None
+    stance: Side | str = "both"
+    previous: Side | str = "both"
+    swing: Side | None = None
     zmp0: FloatArray = field(default_factory=lambda: _ZERO2)
     zmp1: FloatArray = field(default_factory=lambda: _ZERO2)
     dzmp: FloatArray = field(default_factory=lambda: _ZERO2)
@@ -247,13 +247,13 @@ class Timeline:
         g = self.gait
         fs = self.footsteps
         n = len(fs)
-        pos = {"l": self.left0, "r": self.right0}
+        pos = {Side.LEFT: self.left0, Side.RIGHT: self.right0}
         prev_zmp = between_feet(self.left0, self.right0)
         prev_zp = self.base_height
-        prev_support = "both"
+        prev_support: Side | str = "both"
         height = self.base_height
         for seg in self.segments:
-            seg.left, seg.right = pos["l"], pos["r"]
+            seg.left, seg.right = pos[Side.LEFT], pos[Side.RIGHT]
             if seg.kind == "SSP":
                 swing = fs[seg.step].side
                 stance = other_side(swing)
@@ -270,23 +270,23 @@ class Timeline:
                 prev_zmp, prev_zp, prev_support = toe, seg.zp0, stance
                 seg.height_from = seg.height_to = height
             else:
+                takes_load: Side | str = "both"
                 if seg.step < n:
-                    stance = other_side(fs[seg.step].side)
-                    target = stance_zmp(pos[stance], stance, g)[0]
-                    zp_target = float(pos[stance][2])
+                    takes_load = other_side(fs[seg.step].side)
+                    target = stance_zmp(pos[takes_load], takes_load, g)[0]
+                    zp_target = float(pos[takes_load][2])
                 else:
-                    stance = "both"
-                    target = between_feet(pos["l"], pos["r"])
-                    zp_target = 0.5 * float(pos["l"][2] + pos["r"][2])
-                seg.stance, seg.previous, seg.swing = stance, prev_support, None
+                    target = between_feet(pos[Side.LEFT], pos[Side.RIGHT])
+                    zp_target = 0.5 * float(pos[Side.LEFT][2] + pos[Side.RIGHT][2])
+                seg.stance, seg.previous, seg.swing = takes_load, prev_support, None
                 seg.zmp0, seg.zmp1 = _frozen(prev_zmp), _frozen(target)
                 seg.zp0, seg.zp1 = prev_zp, zp_target
                 seg.load0 = support_share_left(prev_support)
-                seg.load1 = support_share_left(stance)
+                seg.load1 = support_share_left(takes_load)
                 seg.swing_traj = None
                 seg.height_from, seg.height_to = height, zp_target
                 height = zp_target
-                prev_zmp, prev_zp, prev_support = target, zp_target, stance
+                prev_zmp, prev_zp, prev_support = target, zp_target, takes_load
             seg.dzmp = _frozen(seg.zmp1 - seg.zmp0)
         self._reindex()
 
@@ -402,7 +402,7 @@ class Timeline:
                     zmp[lo:hi] = seg.zmp_override.eval(ts[lo:hi])
                 if seg.kind != "SSP" or seg.swing_traj is None:
                     continue
-                f = 0 if seg.swing == "l" else 1
+                f = 0 if seg.swing is Side.LEFT else 1
                 ov = seg.swing_override
                 cut = hi if ov is None else lo + int(np.searchsorted(ts[lo:hi], ov[0], side="left"))
                 if cut > lo:

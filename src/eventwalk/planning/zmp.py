@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from eventwalk.config import GaitConfig
-from eventwalk.types import FloatArray
+from eventwalk.types import FloatArray, Side
 
 
 class PiecewiseLinear:
@@ -111,13 +111,9 @@ class PiecewiseLinear:
         return PiecewiseLinear(self.times + dt, self.values)
 
 
-def inward_sign(side: str) -> float:
+def inward_sign(side: Side | str) -> float:
     """Lateral direction towards the body centre from foot ``side``: -1 (left), +1 (right)."""
-    if side == "l":
-        return -1.0
-    if side == "r":
-        return 1.0
-    raise ValueError(f"side must be 'l' or 'r', got {side!r}")
+    return -Side(side).sign
 
 
 def stance_zmp(stance_pos: ArrayLike, side: str, gait: GaitConfig) -> tuple[FloatArray, FloatArray]:

@@ -75,9 +75,8 @@ from eventwalk.robot.params import (
     base_joint,
     hardware_range_deg,
 )
-from eventwalk.types import GRAVITY
+from eventwalk.types import GRAVITY, SIDES, Side
 
-SIDES = ("l", "r")
 SOLIMP = (0.5, 0.95, 0.001, 0.5, 2.0)
 """``solimp`` of all contacts: impedance 0.5 -> 0.95 over the first millimetre of penetration
 (a progressively stiffening pad; a standing robot sinks about 0.2 mm)."""
@@ -137,7 +136,7 @@ def _geom(body: ET.Element, name: str, **attrs: str) -> ET.Element:
     return ET.SubElement(body, "geom", {"name": name, **attrs})
 
 
-def sole_geom_names(side: str) -> tuple[str, str]:
+def sole_geom_names(side: Side) -> tuple[str, str]:
     """The two sole geoms of a foot: ``({s}_sole_heel, {s}_sole_toe)``."""
     return (f"{side}_sole_heel", f"{side}_sole_toe")
 
@@ -150,9 +149,9 @@ def standing_height(params: RobotParams) -> float:
 # -- the model ----------------------------------------------------------------------------
 
 
-def _leg(parent: ET.Element, side: str, params: RobotParams) -> None:
+def _leg(parent: ET.Element, side: Side, params: RobotParams) -> None:
     p = params
-    sgn = 1.0 if side == "l" else -1.0
+    sgn = side.sign
     n = f"{side}_"
     hip_y = sgn * p.hip_spacing / 2.0
 
@@ -289,9 +288,9 @@ def _leg(parent: ET.Element, side: str, params: RobotParams) -> None:
     )
 
 
-def _arm(parent: ET.Element, side: str, params: RobotParams) -> None:
+def _arm(parent: ET.Element, side: Side, params: RobotParams) -> None:
     p = params
-    sgn = 1.0 if side == "l" else -1.0
+    sgn = side.sign
     n = f"{side}_"
     la, lf = p.upper_arm_length, p.forearm_length
     b = ET.SubElement(

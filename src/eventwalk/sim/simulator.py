@@ -50,7 +50,6 @@ from numpy.typing import ArrayLike
 from eventwalk.config import SimConfig
 from eventwalk.records import CommandRecord, SensorRecord, Wrench
 from eventwalk.robot.model import (
-    SIDES,
     joint_slice,
     sensor_slices,
     sole_geom_names,
@@ -59,7 +58,7 @@ from eventwalk.robot.model import (
 from eventwalk.robot.params import JOINT_NAMES, N_JOINTS, RobotParams
 from eventwalk.sim.scene import compile_scene
 from eventwalk.sim.terrain_types import Box
-from eventwalk.types import FloatArray
+from eventwalk.types import SIDES, FloatArray
 
 MAX_TILT_DEG = 45.0
 """Upper-body tilt (angle of its z axis from the vertical) beyond which the robot fell."""
