@@ -20,8 +20,12 @@ Conventions, used by the model builder, the inverse kinematics and the controlle
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
+from typing import Annotated
+
+from eventwalk.checks import Range, joined, validate_fields, within
 
 LEG_JOINTS = ("hip_yaw", "hip_roll", "hip_pitch", "knee", "ankle_pitch", "ankle_roll", "toe")
 ARM_JOINTS = ("shoulder_pitch", "shoulder_roll", "elbow")
@@ -101,15 +105,35 @@ class ServoParams:
 
     The MuJoCo ``position`` actuator gives ``tau = kp (q_cmd_f - q) - kv qd``, clipped to
     ``+-torque_limit``; ``q_cmd_f`` is the command through a first-order lag of time constant
-    ``time_constant`` (the motor/current loop). ``armature`` is the reflected rotor inertia.
-    The closed loop's bandwidth is about ``sqrt(kp / (armature + link inertia)) / 2 pi``.
+    ``time_constant`` (the motor/current loop; 0: no lag). ``armature`` is the reflected rotor
+    inertia. The closed loop's bandwidth is about ``sqrt(kp / (armature + link inertia)) / 2 pi``.
     """
 
-    kp: float
-    kv: float
-    armature: float
-    torque_limit: float
-    time_constant: float = 0.002
+    kp: Annotated[float, Range(1.0, 1e7, "N m/rad")]
+    """Position gain."""
+    kv: Annotated[float, Range(0.0, 1e5, "N m s/rad")]
+    """Velocity (damping) gain."""
+    armature: Annotated[float, Range(0.0, 100.0, "kg m^2")]
+    """Reflected rotor inertia."""
+    torque_limit: Annotated[float, Range(0.1, 1e4, "N m")]
+    """Bound on the servo's torque."""
+    time_constant: Annotated[float, Range(0.0, 0.1, "s")] = 0.002
+    """Time constant of the motor lag (0: none)."""
+
+    def validate(self, prefix: str = "servo") -> None:
+        """Raise :class:`~eventwalk.checks.ConfigError` unless every field is in range."""
+        validate_fields(self, prefix)
+
+
+def _servo(kp: float, kv: float, armature: float, torque_limit: float) -> ServoParams:
+    return field(default_factory=lambda: ServoParams(kp, kv, armature, torque_limit))
+
+
+M = "m"
+KG = "kg"
+_LENGTH = Range(0.2, 0.7, M)
+_MASS = Range(0.05, 100.0, KG)
+_SMALL_MASS = Range(0.01, 20.0, KG)
 
 
 @dataclass(frozen=True)
@@ -117,79 +141,93 @@ class RobotParams:
     """Dimensions [m], masses [kg], joint ranges and servo gains of the Lola-like robot."""
 
     # --- kinematics (the IK uses exactly these) ---
-    hip_spacing: float = 0.19
+    hip_spacing: Annotated[float, Range(0.1, 0.4, M)] = 0.19
     """Lateral distance between the two hip joint centres."""
-    pelvis_to_hip: float = 0.10
+    pelvis_to_hip: Annotated[float, Range(0.0, 0.3, M)] = 0.10
     """Hip joint centres below the pelvis joint (the ``pelvis`` body origin)."""
-    thigh_length: float = 0.44
-    shank_length: float = 0.44
-    ankle_height: float = 0.09
+    thigh_length: Annotated[float, _LENGTH] = 0.44
+    """Hip to knee."""
+    shank_length: Annotated[float, _LENGTH] = 0.44
+    """Knee to ankle."""
+    ankle_height: Annotated[float, Range(0.03, 0.2, M)] = 0.09
     """Ankle joint axes above the sole's bottom (includes the F/T sensor)."""
-    sole_length: float = 0.22
-    sole_width: float = 0.15
-    sole_thickness: float = 0.02
-    heel_back: float = 0.07
+    sole_length: Annotated[float, Range(0.1, 0.4, M)] = 0.22
+    """Length of the sole, heel segment and toe together."""
+    sole_width: Annotated[float, Range(0.05, 0.3, M)] = 0.15
+    """Width of the sole."""
+    sole_thickness: Annotated[float, Range(0.005, 0.05, M)] = 0.02
+    """Thickness of the sole boxes."""
+    heel_back: Annotated[float, Range(0.0, 0.3, M)] = 0.07
     """Ankle axis to the back edge of the sole (forward of the heel)."""
-    toe_length: float = 0.06
+    toe_length: Annotated[float, Range(0.0, 0.15, M)] = 0.06
     """Length of the toe segment at the front of the sole."""
-    ft_sensor_height: float = 0.05
+    ft_sensor_height: Annotated[float, Range(0.0, 0.2, M)] = 0.05
     """F/T sensor site above the sole's bottom, below the ankle."""
-    shoulder_height: float = 0.45
+    shoulder_height: Annotated[float, Range(0.1, 0.8, M)] = 0.45
     """Shoulder joints above the pelvis joint."""
-    shoulder_spacing: float = 0.42
-    upper_arm_length: float = 0.28
-    forearm_length: float = 0.28
-    neck_height: float = 0.52
+    shoulder_spacing: Annotated[float, Range(0.2, 0.8, M)] = 0.42
+    """Lateral distance between the shoulder joints."""
+    upper_arm_length: Annotated[float, Range(0.1, 0.5, M)] = 0.28
+    """Shoulder to elbow."""
+    forearm_length: Annotated[float, Range(0.1, 0.5, M)] = 0.28
+    """Elbow to hand."""
+    neck_height: Annotated[float, Range(0.1, 1.0, M)] = 0.52
     """Head joints above the pelvis joint."""
-    imu_height: float = 0.30
+    imu_height: Annotated[float, Range(0.0, 1.0, M)] = 0.30
     """IMU site above the pelvis joint, in the upper body."""
 
     # --- masses ---
-    mass_upper_body: float = 22.0
+    mass_upper_body: Annotated[float, Range(0.5, 200.0, KG)] = 22.0
     """Trunk without arms and head."""
-    upper_body_com_height: float = 0.22
+    upper_body_com_height: Annotated[float, Range(-0.2, 0.8, M)] = 0.22
     """Trunk centre of mass above the pelvis joint."""
-    mass_pelvis: float = 6.0
-    mass_hip_yaw: float = 1.0
-    mass_hip_roll: float = 2.0
-    mass_thigh: float = 5.0
-    mass_shank: float = 2.5
-    mass_ankle: float = 0.2
-    mass_foot: float = 1.7
-    mass_toe: float = 0.3
-    mass_upper_arm: float = 1.5
-    mass_forearm: float = 1.0
-    mass_head: float = 2.0
+    mass_pelvis: Annotated[float, _MASS] = 6.0
+    """Pelvis (below the pelvis joints)."""
+    mass_hip_yaw: Annotated[float, _SMALL_MASS] = 1.0
+    """Hip yaw link, per leg."""
+    mass_hip_roll: Annotated[float, _SMALL_MASS] = 2.0
+    """Hip roll link, per leg."""
+    mass_thigh: Annotated[float, _MASS] = 5.0
+    """Thigh, per leg."""
+    mass_shank: Annotated[float, _MASS] = 2.5
+    """Shank, per leg."""
+    mass_ankle: Annotated[float, _SMALL_MASS] = 0.2
+    """Ankle link between the pitch and the roll joint, per leg."""
+    mass_foot: Annotated[float, _MASS] = 1.7
+    """Foot with the heel segment of the sole, per leg."""
+    mass_toe: Annotated[float, _SMALL_MASS] = 0.3
+    """Toe segment, per leg."""
+    mass_upper_arm: Annotated[float, _SMALL_MASS] = 1.5
+    """Upper arm, per arm."""
+    mass_forearm: Annotated[float, _SMALL_MASS] = 1.0
+    """Forearm with hand, per arm."""
+    mass_head: Annotated[float, _SMALL_MASS] = 2.0
+    """Head."""
 
     # --- contact ---
-    friction: float = 1.0
-    contact_timeconst: float = 0.02
+    friction: Annotated[float, Range(0.05, 3.0)] = 1.0
+    """Sliding friction coefficient of the soles."""
+    contact_timeconst: Annotated[float, Range(0.001, 0.1, "s")] = 0.02
     """MuJoCo ``solref`` time constant of the sole contacts [s] (compliant rubber soles)."""
-    contact_dampratio: float = 1.0
+    contact_dampratio: Annotated[float, Range(0.1, 5.0)] = 1.0
+    """MuJoCo ``solref`` damping ratio of the sole contacts."""
 
     # --- joint servos (leg, pelvis, arm, head classes) ---
-    servo_hip: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=9.0e4, kv=1500.0, armature=1.0, torque_limit=350.0)
-    )
-    servo_knee: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=9.0e4, kv=1500.0, armature=1.0, torque_limit=400.0)
-    )
-    servo_ankle: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=6.0e4, kv=1000.0, armature=0.5, torque_limit=250.0)
-    )
-    servo_toe: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=2.0e3, kv=20.0, armature=0.05, torque_limit=60.0)
-    )
-    servo_pelvis: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=6.0e4, kv=1000.0, armature=0.5, torque_limit=250.0)
-    )
-    servo_arm: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=2.0e3, kv=40.0, armature=0.1, torque_limit=80.0)
-    )
-    servo_head: ServoParams = field(
-        default_factory=lambda: ServoParams(kp=5.0e2, kv=10.0, armature=0.02, torque_limit=20.0)
-    )
-    software_margin_deg: float = 5.0
+    servo_hip: ServoParams = _servo(kp=9.0e4, kv=1500.0, armature=1.0, torque_limit=350.0)
+    """Hip yaw, roll and pitch."""
+    servo_knee: ServoParams = _servo(kp=9.0e4, kv=1500.0, armature=1.0, torque_limit=400.0)
+    """Knees."""
+    servo_ankle: ServoParams = _servo(kp=6.0e4, kv=1000.0, armature=0.5, torque_limit=250.0)
+    """Ankle pitch and roll."""
+    servo_toe: ServoParams = _servo(kp=2.0e3, kv=20.0, armature=0.05, torque_limit=60.0)
+    """Toe joints."""
+    servo_pelvis: ServoParams = _servo(kp=6.0e4, kv=1000.0, armature=0.5, torque_limit=250.0)
+    """Pelvis yaw and roll."""
+    servo_arm: ServoParams = _servo(kp=2.0e3, kv=40.0, armature=0.1, torque_limit=80.0)
+    """Shoulders and elbows."""
+    servo_head: ServoParams = _servo(kp=5.0e2, kv=10.0, armature=0.02, torque_limit=20.0)
+    """Head pan and tilt."""
+    software_margin_deg: Annotated[float, Range(0.0, 20.0, "deg")] = 5.0
     """Software joint limits are the hardware ranges less this on each side."""
 
     @property
@@ -239,26 +277,27 @@ class RobotParams:
         m = self.software_margin_deg
         return (math.radians(lo + m), math.radians(hi - m))
 
-    def validate(self) -> None:
-        from eventwalk.config import check_range
+    def validate(self, prefix: str = "robot") -> None:
+        """Raise :class:`~eventwalk.checks.ConfigError` unless every field is in range and
+        the fields fit together (:meth:`cross_check`)."""
+        validate_fields(self, prefix)
 
-        for name in ("thigh_length", "shank_length"):
-            check_range(f"robot.{name}", getattr(self, name), 0.2, 0.7)
-        check_range("robot.hip_spacing", self.hip_spacing, 0.1, 0.4)
-        check_range("robot.ankle_height", self.ankle_height, 0.03, 0.2)
-        check_range("robot.sole_length", self.sole_length, 0.1, 0.4)
-        check_range("robot.sole_width", self.sole_width, 0.05, 0.3)
-        check_range("robot.heel_back", self.heel_back, 0.0, self.sole_length - self.toe_length)
-        check_range("robot.toe_length", self.toe_length, 0.0, 0.15)
-        check_range("robot.friction", self.friction, 0.05, 3.0)
-        check_range("robot.contact_timeconst", self.contact_timeconst, 0.001, 0.1)
-        check_range("robot.contact_dampratio", self.contact_dampratio, 0.1, 5.0)
-        check_range("robot.software_margin_deg", self.software_margin_deg, 0.0, 20.0)
-        for attr in (
-            "mass_upper_body",
-            "mass_pelvis",
-            "mass_thigh",
-            "mass_shank",
-            "mass_foot",
-        ):
-            check_range(f"robot.{attr}", getattr(self, attr), 0.05, 100.0)
+    def cross_check(self, prefix: str) -> None:
+        """The checks that involve several fields (after each passed its own range)."""
+        n = functools.partial(joined, prefix)  # the dotted field name
+        heel_min = 0.05
+        within(n("toe_length"), self.toe_length, 0.0, self.sole_length - heel_min, M,
+               f"a heel segment of at least {heel_min:g} m in the sole_length")
+        within(n("heel_back"), self.heel_back, 0.0, self.sole_length - self.toe_length, M,
+               "the ankle above the heel segment: sole_length - toe_length")
+        housing = 0.025 + 0.005
+        within(n("sole_thickness"), self.sole_thickness, 0.005, self.ankle_height - housing, M,
+               f"the sole and a {housing:g} m ankle housing below the ankle_height")
+        within(n("ft_sensor_height"), self.ft_sensor_height, self.sole_thickness,
+               self.ankle_height, M, "between the sole_thickness and the ankle_height")
+        within(n("imu_height"), self.imu_height, 0.0, self.neck_height, M,
+               "in the trunk, below the neck_height")
+        narrowest, width = min(((j, hi - lo) for j, (lo, hi) in LOLA_RANGES_DEG.items()),
+                               key=lambda jw: jw[1])
+        within(n("software_margin_deg"), self.software_margin_deg, 0.0, (width - 1.0) / 2,
+               "deg", f"a software range of at least 1 deg; {narrowest} spans {width:.1f} deg")
