@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
+from eventwalk.config_file import add_config_argument, config_of_args
 
 # config field -> the flag that sets it, so errors name what the user typed
 FLAG_OF_FIELD = {
@@ -37,19 +38,21 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _add_walk_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--mode", default="normal", help=f"control mode: {', '.join(MODES)}")
+    # the config flags default to None: unset, the --config file's value (or the default)
+    p.add_argument("--mode", default=None,
+                   help=f"control mode: {', '.join(MODES)} (default {RunConfig.mode})")
     p.add_argument(
         "--terrain", default="flat", help="flat, platform, obstacle or a PATH.toml of boxes"
     )
     p.add_argument("--height", type=float, default=None, help="platform height [m], 0..0.3")
-    p.add_argument("--steps", type=int, default=GaitConfig.n_steps, help="walking steps, 1..500")
-    p.add_argument(
-        "--step-length", type=float, default=GaitConfig.step_length, help="[m], -0.3..0.6"
-    )
-    p.add_argument(
-        "--step-time", type=float, default=GaitConfig.step_time, help="DSP + SSP [s], 0.3..3"
-    )
+    p.add_argument("--steps", type=int, default=None,
+                   help=f"walking steps, 1..500 (default {GaitConfig.n_steps})")
+    p.add_argument("--step-length", type=float, default=None,
+                   help=f"[m], -0.3..0.6 (default {GaitConfig.step_length:g})")
+    p.add_argument("--step-time", type=float, default=None,
+                   help=f"DSP + SSP [s], 0.3..3 (default {GaitConfig.step_time:g})")
     p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+    add_config_argument(p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -80,6 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="results store (default <out>/sweeps.sqlite)")
     sweep.add_argument("--json", type=Path, help="write the sweep result here")
     sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+    add_config_argument(sweep)
 
     rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
     rep.add_argument("--out", type=Path, required=True, help="output folder (report.md)")
@@ -87,6 +91,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="0.5 cm increments up to 10 cm (a few minutes)")
     rep.add_argument("--workers", type=int, default=None,
                      help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
+    add_config_argument(rep)
+    _add_config_command(sub)
     return parser
 
 
@@ -119,21 +125,24 @@ def _check_height_flag(flag: str, value: float, lo: float, hi: float) -> None:
 
 
 def config_from_args(args: argparse.Namespace) -> RunConfig:
-    """The run configuration the walk flags ask for (validated)."""
-    if args.mode not in MODES:
+    """The run configuration of ``walk``: the ``--config`` file (or the defaults) with the
+    flags given on the command line over it (validated)."""
+    if args.mode is not None and args.mode not in MODES:
         raise UsageError(f"--mode {args.mode!r} is not one of {', '.join(MODES)}")
     if args.seed < 0:
         raise UsageError(f"--seed {args.seed} is out of range [0, 2**63)")
-    gait = dataclasses.replace(
-        GaitConfig(), n_steps=args.steps, step_length=args.step_length, step_time=args.step_time
-    )
-    cfg = RunConfig(mode=args.mode, gait=gait)
+    base = config_of_args(args, RunConfig())  # a bad file: ConfigError naming it
+    flags = {"n_steps": args.steps, "step_length": args.step_length,
+             "step_time": args.step_time}
+    gait = dataclasses.replace(base.gait, **{k: v for k, v in flags.items() if v is not None})
+    cfg = base.replace(mode=args.mode or base.mode, gait=gait)
     try:
         cfg.validate()
     except ConfigError as e:
         msg = str(e)
         for fieldname, flag in FLAG_OF_FIELD.items():
-            msg = msg.replace(fieldname + " ", flag + " ")
+            if flags[fieldname.split(".")[1]] is not None:
+                msg = msg.replace(fieldname + " ", flag + " ")
         raise UsageError(msg) from None
     return cfg
 
@@ -243,7 +252,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     from eventwalk.experiments.executors import make_executor
     from eventwalk.experiments.reproduce import SweepProgressPrinter, sweep_modes, sweep_summary
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
     from eventwalk.experiments.store import RunStore
+
+    base = config_of_args(args, PLATFORM_CONFIG)
 
     try:
         executor = make_executor(args.executor, workers, args.address)
@@ -254,7 +266,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         with RunStore(db) as store:
             results, _ = sweep_modes(
                 modes, args.start, args.increment, args.stop, executor=executor, store=store,
-                seed=args.seed, progress=progress,
+                base=base, seed=args.seed, progress=progress,
             )
     except KeyboardInterrupt:
         progress.finish()
@@ -287,11 +299,16 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     if args.out.exists() and not args.out.is_dir():
         raise UsageError(f"--out {args.out} is a file, expected a folder")
     from eventwalk.experiments.reproduce import ReproduceSettings, reproduce, stderr_progress
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
 
+    base = config_of_args(args, PLATFORM_CONFIG)
     command = "eventwalk reproduce --out " + str(args.out) + (" --quick" if args.quick else "")
     command += f" --workers {workers}"
+    if args.config is not None:
+        command += f" --config {args.config}"
     res = reproduce(
-        ReproduceSettings(out=args.out, quick=args.quick, workers=workers, command=command),
+        ReproduceSettings(out=args.out, quick=args.quick, workers=workers, command=command,
+                          base=base),
         stderr_progress(),
     )
     from eventwalk.experiments.reproduce import sweep_summary
@@ -302,6 +319,73 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
         print(f"{mode}: sweep failed: {err}")
     print(f"wrote {res.report} ({res.wall_time_s:.1f} s)")
     return 0
+
+
+CONFIG_BASES = ("walk", "sweep", "reproduce")
+
+
+def _add_config_command(sub: Any) -> None:
+    cfg = sub.add_parser("config", help="write or check a run configuration file (TOML)")
+    what = cfg.add_mutually_exclusive_group(required=True)
+    what.add_argument("--dump", action="store_true",
+                      help="write every tunable with its default, unit and range")
+    what.add_argument("--check", type=Path, metavar="PATH.toml",
+                      help="validate a configuration file and say what it changes")
+    cfg.add_argument("--out", type=Path, default=None, help="write the dump here (default: stdout)")
+    cfg.add_argument("--force", action="store_true", help="overwrite an existing --out file")
+    cfg.add_argument("--for", dest="base", default="walk",
+                     help=f"the defaults of {', '.join(CONFIG_BASES)} (sweep and reproduce walk "
+                          "the platform protocol's 9 steps)")
+
+
+def _config_base(name: str) -> RunConfig:
+    if name not in CONFIG_BASES:
+        raise UsageError(f"--for {name!r} is not one of {', '.join(CONFIG_BASES)}")
+    if name == "walk":
+        return RunConfig()
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
+
+    return PLATFORM_CONFIG
+
+
+def cmd_config(args: argparse.Namespace) -> int:
+    """``eventwalk config --dump [--out PATH] [--for walk|sweep|reproduce]`` or
+    ``--check PATH``."""
+    from eventwalk.config_file import dump_config, load_config
+
+    base = _config_base(args.base)
+    if args.check is not None:
+        if args.out is not None or args.force:
+            raise UsageError("--out and --force apply to --dump only")
+        cfg = load_config(args.check, base)
+        changed = _changed_fields(base, cfg)
+        print(f"{args.check}: valid; {len(changed)} value(s) differ from the {args.base} "
+              f"defaults{': ' + ', '.join(changed) if changed else ''}")
+        return 0
+    text = dump_config(base, base)
+    if args.out is None:
+        sys.stdout.write(text)
+        return 0
+    if args.out.is_dir():
+        raise UsageError(f"--out {args.out} is a folder, expected a file")
+    if args.out.exists() and not args.force:
+        raise UsageError(f"--out {args.out} exists (--force overwrites it)")
+    _check_writable("--out", args.out)
+    args.out.write_text(text)
+    print(f"wrote {args.out}")
+    return 0
+
+
+def _changed_fields(a: Any, b: Any, prefix: str = "") -> list[str]:
+    """The dotted names of the fields in which two configuration records differ."""
+    out = []
+    for f in dataclasses.fields(a):
+        x, y, name = getattr(a, f.name), getattr(b, f.name), prefix + f.name
+        if dataclasses.is_dataclass(x):
+            out += _changed_fields(x, y, name + ".")
+        elif x != y:
+            out.append(name)
+    return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -316,8 +400,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return cmd_sweep(args)
         if args.command == "reproduce":
             return cmd_reproduce(args)
+        if args.command == "config":
+            return cmd_config(args)
         raise UsageError(f"unknown command {args.command}")
-    except UsageError as e:
+    except (UsageError, ConfigError) as e:  # ConfigError: a --config file, named in it
         print(f"eventwalk: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -110,6 +110,8 @@ def read_toml(path: Path) -> dict[str, Any]:
     """The table of a TOML file, or a one-line :class:`ConfigError` naming the file."""
     if not path.exists():
         raise ConfigError(f"{path}: no such file")
+    if path.is_dir():
+        raise ConfigError(f"{path}: a folder, expected a TOML file")
     if not path.is_file():
         raise ConfigError(f"{path}: not a regular file")
     size = path.stat().st_size
@@ -127,8 +129,12 @@ def read_toml(path: Path) -> dict[str, Any]:
 
 
 def _unknown(name: str, known: list[str], where: str) -> ConfigError:
-    close = difflib.get_close_matches(name.rsplit(".", 1)[-1], known, n=1)
-    hint = f" (did you mean {close[0]}?)" if close else f" (known{where}: {', '.join(known)})"
+    parent, _, key = name.rpartition(".")
+    close = difflib.get_close_matches(key, known, n=1)
+    if close:
+        hint = f" (did you mean {parent + '.' if parent else ''}{close[0]}?)"
+    else:
+        hint = f" (known{where}: {', '.join(known)})"
     return ConfigError(f"unknown key {name}{hint}")
 
 
