@@ -31,6 +31,7 @@ import dataclasses
 import math
 import numbers
 import typing
+from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Annotated, Any
 
@@ -82,15 +83,29 @@ class FieldSpec:
     def nested(self) -> bool:
         return dataclasses.is_dataclass(self.kind)
 
-    def describe(self) -> str:
-        """The allowed values in words (for messages and the TOML dump)."""
-        what = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}
-        base = what.get(self.kind, self.kind.__name__)
+    def describe(self, element: bool = False) -> str:
+        """The allowed values in words (for messages and the TOML dump); ``element``: of
+        one element of a list field."""
+        many = self.elementwise and not element
+        words = {bool: ("true or false", "booleans"), int: ("an integer", "integers"),
+                 float: ("a number", "numbers"), str: ("a string", "strings")}
+        one, several = words.get(self.kind, (self.kind.__name__, self.kind.__name__))
+        base = ("a list of " + several) if many else one
         if isinstance(self.rule, Range):
             base += " in " + self.rule.text()
         elif isinstance(self.rule, OneOf):
-            base = self.rule.text()
-        return ("a list of " + base) if self.elementwise else base
+            base = ("a list, each " if many else "") + self.rule.text()
+        return base
+
+    def nearest_outside(self) -> tuple[float, ...]:
+        """The values next to the range's ends that it refuses (the interval is closed):
+        ``lo - 1`` and ``hi + 1`` for integers, the adjacent floats for numbers."""
+        if not isinstance(self.rule, Range):
+            return ()
+        lo, hi = self.rule.lo, self.rule.hi
+        if self.kind is int:
+            return (int(lo) - 1, int(hi) + 1)
+        return (math.nextafter(lo, -math.inf), math.nextafter(hi, math.inf))
 
 
 _SPECS: dict[type, tuple[FieldSpec, ...]] = {}
@@ -116,6 +131,24 @@ def field_specs(cls: type) -> tuple[FieldSpec, ...]:
         specs.append(FieldSpec(f.name, hint, rule, elementwise))
     _SPECS[cls] = tuple(specs)
     return _SPECS[cls]
+
+
+def leaf_specs(cls: type, prefix: str = "") -> Iterator[tuple[str, FieldSpec]]:
+    """Every non-record field of ``cls`` and its nested records: ``(dotted name, spec)``."""
+    for spec in field_specs(cls):
+        name = joined(prefix, spec.name)
+        if spec.nested:
+            yield from leaf_specs(spec.kind, name)
+        else:
+            yield name, spec
+
+
+def replaced(record: Any, dotted: str, value: Any) -> Any:
+    """A copy of ``record`` with the field at the dotted path ``dotted`` set to ``value``."""
+    head, _, rest = dotted.partition(".")
+    if rest:
+        value = replaced(getattr(record, head), rest, value)
+    return dataclasses.replace(record, **{head: value})
 
 
 def show(value: Any) -> str:
@@ -148,7 +181,7 @@ def check_scalar(name: str, value: Any, spec: FieldSpec) -> None:
         return
     ok = _is_integer(value) if kind is int else _is_real(value)
     if not ok:
-        raise ConfigError(f"{name} must be {spec.describe()}, got {show(value)}")
+        raise ConfigError(f"{name} must be {spec.describe(element=True)}, got {show(value)}")
     if isinstance(rule, Range):
         if not (math.isfinite(value) and rule.lo <= value <= rule.hi):
             raise ConfigError(f"{name} = {show(value)} is out of range {rule.text()}")
@@ -198,7 +231,9 @@ def within(name: str, value: float, lo: float, hi: float, unit: str, why: str) -
 
     The message names the field, the range it may take given the other fields, and why.
     """
-    if not lo <= value <= hi:
+    tol = 1e-9 * max(1.0, abs(lo), abs(hi))  # bounds computed from other fields round
+    if not lo - tol <= value <= hi + tol:
+        lo, hi = round(lo, 9), round(hi, 9)
         rng = Range(lo, hi, unit).text() if lo <= hi else f"empty ([{lo:g}, {hi:g}] {unit})"
         raise ConfigError(f"{name} = {show(value)} is out of range {rng} ({why})")
 

@@ -71,13 +71,13 @@ def _check_leg_reach(cfg: RunConfig) -> None:
     base = BODY_MASS_ABOVE_PELVIS + p.pelvis_to_hip + p.ankle_height
     reach_sq = d_max**2 - (g.step_length / 2) ** 2 - ((g.step_width - p.hip_spacing) / 2) ** 2
     hi = base + math.sqrt(reach_sq) if reach_sq > 0.0 else -math.inf
-    within("gait.cog_height", g.cog_height, round(base + d_min, 4), round(hi, 4), "m",
+    within("gait.cog_height", g.cog_height, base + d_min, hi, "m",
            f"the legs, {p.thigh_length:g} + {p.shank_length:g} m with the knee in "
            f"[{math.degrees(klo):.1f}, {math.degrees(khi):.1f}] deg, must reach "
            f"{g.step_length:g} m steps, {g.step_width:g} m apart: eqs. (1)-(3) of "
            "eventwalk.cross_checks")
     h = g.cog_height - base
-    within("gait.swing_height", g.swing_height, 0.01, round(h - d_min, 4), "m",
+    within("gait.swing_height", g.swing_height, 0.01, h - d_min, "m",
            f"the swing leg folds to {d_min:.3f} m at most, eq. (4) of eventwalk.cross_checks")
 
 

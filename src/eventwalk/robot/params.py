@@ -149,7 +149,7 @@ class RobotParams:
     """Hip to knee."""
     shank_length: Annotated[float, _LENGTH] = 0.44
     """Knee to ankle."""
-    ankle_height: Annotated[float, Range(0.03, 0.2, M)] = 0.09
+    ankle_height: Annotated[float, Range(0.05, 0.2, M)] = 0.09
     """Ankle joint axes above the sole's bottom (includes the F/T sensor)."""
     sole_length: Annotated[float, Range(0.1, 0.4, M)] = 0.22
     """Length of the sole, heel segment and toe together."""
@@ -159,7 +159,7 @@ class RobotParams:
     """Thickness of the sole boxes."""
     heel_back: Annotated[float, Range(0.0, 0.3, M)] = 0.07
     """Ankle axis to the back edge of the sole (forward of the heel)."""
-    toe_length: Annotated[float, Range(0.0, 0.15, M)] = 0.06
+    toe_length: Annotated[float, Range(0.01, 0.15, M)] = 0.06
     """Length of the toe segment at the front of the sole."""
     ft_sensor_height: Annotated[float, Range(0.0, 0.2, M)] = 0.05
     """F/T sensor site above the sole's bottom, below the ankle."""
@@ -286,7 +286,7 @@ class RobotParams:
         """The checks that involve several fields (after each passed its own range)."""
         n = functools.partial(joined, prefix)  # the dotted field name
         heel_min = 0.05
-        within(n("toe_length"), self.toe_length, 0.0, self.sole_length - heel_min, M,
+        within(n("toe_length"), self.toe_length, 0.01, self.sole_length - heel_min, M,
                f"a heel segment of at least {heel_min:g} m in the sole_length")
         within(n("heel_back"), self.heel_back, 0.0, self.sole_length - self.toe_length, M,
                "the ankle above the heel segment: sole_length - toe_length")
