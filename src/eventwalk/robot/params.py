@@ -109,9 +109,9 @@ class ServoParams:
     inertia. The closed loop's bandwidth is about ``sqrt(kp / (armature + link inertia)) / 2 pi``.
     """
 
-    kp: Annotated[float, Range(1.0, 1e7, "N m/rad")]
+    kp: Annotated[float, Range(1.0, 1e7, "N m / rad")]
     """Position gain."""
-    kv: Annotated[float, Range(0.0, 1e5, "N m s/rad")]
+    kv: Annotated[float, Range(0.0, 1e5, "N m s / rad")]
     """Velocity (damping) gain."""
     armature: Annotated[float, Range(0.0, 100.0, "kg m^2")]
     """Reflected rotor inertia."""
