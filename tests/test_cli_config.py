@@ -190,3 +190,14 @@ def test_sweep_and_reproduce_walk_the_files_config(
     assert code == 0, err
     assert settings[0].base.control.incl_kp == 500.0 and settings[0].base.gait.n_steps == 9
     assert f"--config {p}" in settings[0].command
+
+
+def test_model_builds_the_files_robot(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    p = tmp_path / "c.toml"
+    p.write_text("[robot]\nmass_thigh = 6.0\n")
+    code, out, _ = run_cli(["model", "--out", str(tmp_path / "m.xml"), "--config", str(p)], capsys)
+    assert code == 0 and "mass 62.4 kg" in out  # two thighs 1 kg heavier than 60.4 kg
+    p.write_text("[robot]\nmass_thigh = 0.0\n")
+    one_line_exit_2(["model", "--out", str(tmp_path / "n.xml"), "--config", str(p)], capsys,
+                    "robot.mass_thigh = 0.0 is out of range [0.05, 100] kg")
+    assert not (tmp_path / "n.xml").exists()

@@ -69,6 +69,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     model = sub.add_parser("model", help="write the generated MuJoCo model (MJCF)")
     model.add_argument("--out", type=Path, required=True, help="the MJCF file to write")
+    add_config_argument(model)  # its [robot] tables
 
     sweep = sub.add_parser("sweep", help="the platform-height sweep of a mode (Table 1)")
     sweep.add_argument("--mode", default="all", help=f"{', '.join(MODES)} or all")
@@ -213,10 +214,9 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
 def cmd_model(args: argparse.Namespace) -> int:
     from eventwalk.robot.model import build_mjcf, compile_model, describe
-    from eventwalk.robot.params import RobotParams
 
     _check_writable("--out", args.out)
-    params = RobotParams()
+    params = config_of_args(args, RunConfig()).robot
     args.out.write_text(build_mjcf(params))
     info = describe(compile_model(params))
     print(f"wrote {args.out}")
