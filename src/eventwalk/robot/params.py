@@ -129,11 +129,11 @@ def _servo(kp: float, kv: float, armature: float, torque_limit: float) -> ServoP
     return field(default_factory=lambda: ServoParams(kp, kv, armature, torque_limit))
 
 
-M = "m"
-KG = "kg"
-_LENGTH = Range(0.2, 0.7, M)
-_MASS = Range(0.05, 100.0, KG)
-_SMALL_MASS = Range(0.01, 20.0, KG)
+_M = "m"
+_KG = "kg"
+_LENGTH = Range(0.2, 0.7, _M)
+_MASS = Range(0.05, 100.0, _KG)
+_SMALL_MASS = Range(0.01, 20.0, _KG)
 
 
 @dataclass(frozen=True)
@@ -141,45 +141,45 @@ class RobotParams:
     """Dimensions [m], masses [kg], joint ranges and servo gains of the Lola-like robot."""
 
     # --- kinematics (the IK uses exactly these) ---
-    hip_spacing: Annotated[float, Range(0.1, 0.4, M)] = 0.19
+    hip_spacing: Annotated[float, Range(0.1, 0.4, _M)] = 0.19
     """Lateral distance between the two hip joint centres."""
-    pelvis_to_hip: Annotated[float, Range(0.0, 0.3, M)] = 0.10
+    pelvis_to_hip: Annotated[float, Range(0.0, 0.3, _M)] = 0.10
     """Hip joint centres below the pelvis joint (the ``pelvis`` body origin)."""
     thigh_length: Annotated[float, _LENGTH] = 0.44
     """Hip to knee."""
     shank_length: Annotated[float, _LENGTH] = 0.44
     """Knee to ankle."""
-    ankle_height: Annotated[float, Range(0.05, 0.2, M)] = 0.09
+    ankle_height: Annotated[float, Range(0.05, 0.2, _M)] = 0.09
     """Ankle joint axes above the sole's bottom (includes the F/T sensor)."""
-    sole_length: Annotated[float, Range(0.1, 0.4, M)] = 0.22
+    sole_length: Annotated[float, Range(0.1, 0.4, _M)] = 0.22
     """Length of the sole, heel segment and toe together."""
-    sole_width: Annotated[float, Range(0.05, 0.3, M)] = 0.15
+    sole_width: Annotated[float, Range(0.05, 0.3, _M)] = 0.15
     """Width of the sole."""
-    sole_thickness: Annotated[float, Range(0.005, 0.05, M)] = 0.02
+    sole_thickness: Annotated[float, Range(0.005, 0.05, _M)] = 0.02
     """Thickness of the sole boxes."""
-    heel_back: Annotated[float, Range(0.0, 0.3, M)] = 0.07
+    heel_back: Annotated[float, Range(0.0, 0.3, _M)] = 0.07
     """Ankle axis to the back edge of the sole (forward of the heel)."""
-    toe_length: Annotated[float, Range(0.01, 0.15, M)] = 0.06
+    toe_length: Annotated[float, Range(0.01, 0.15, _M)] = 0.06
     """Length of the toe segment at the front of the sole."""
-    ft_sensor_height: Annotated[float, Range(0.0, 0.2, M)] = 0.05
+    ft_sensor_height: Annotated[float, Range(0.0, 0.2, _M)] = 0.05
     """F/T sensor site above the sole's bottom, below the ankle."""
-    shoulder_height: Annotated[float, Range(0.1, 0.8, M)] = 0.45
+    shoulder_height: Annotated[float, Range(0.1, 0.8, _M)] = 0.45
     """Shoulder joints above the pelvis joint."""
-    shoulder_spacing: Annotated[float, Range(0.2, 0.8, M)] = 0.42
+    shoulder_spacing: Annotated[float, Range(0.2, 0.8, _M)] = 0.42
     """Lateral distance between the shoulder joints."""
-    upper_arm_length: Annotated[float, Range(0.1, 0.5, M)] = 0.28
+    upper_arm_length: Annotated[float, Range(0.1, 0.5, _M)] = 0.28
     """Shoulder to elbow."""
-    forearm_length: Annotated[float, Range(0.1, 0.5, M)] = 0.28
+    forearm_length: Annotated[float, Range(0.1, 0.5, _M)] = 0.28
     """Elbow to hand."""
-    neck_height: Annotated[float, Range(0.1, 1.0, M)] = 0.52
+    neck_height: Annotated[float, Range(0.1, 1.0, _M)] = 0.52
     """Head joints above the pelvis joint."""
-    imu_height: Annotated[float, Range(0.0, 1.0, M)] = 0.30
+    imu_height: Annotated[float, Range(0.0, 1.0, _M)] = 0.30
     """IMU site above the pelvis joint, in the upper body."""
 
     # --- masses ---
-    mass_upper_body: Annotated[float, Range(0.5, 200.0, KG)] = 22.0
+    mass_upper_body: Annotated[float, Range(0.5, 200.0, _KG)] = 22.0
     """Trunk without arms and head."""
-    upper_body_com_height: Annotated[float, Range(-0.2, 0.8, M)] = 0.22
+    upper_body_com_height: Annotated[float, Range(-0.2, 0.8, _M)] = 0.22
     """Trunk centre of mass above the pelvis joint."""
     mass_pelvis: Annotated[float, _MASS] = 6.0
     """Pelvis (below the pelvis joints)."""
@@ -286,16 +286,16 @@ class RobotParams:
         """The checks that involve several fields (after each passed its own range)."""
         n = functools.partial(joined, prefix)  # the dotted field name
         heel_min = 0.05
-        within(n("toe_length"), self.toe_length, 0.01, self.sole_length - heel_min, M,
+        within(n("toe_length"), self.toe_length, 0.01, self.sole_length - heel_min, _M,
                f"a heel segment of at least {heel_min:g} m in the sole_length")
-        within(n("heel_back"), self.heel_back, 0.0, self.sole_length - self.toe_length, M,
+        within(n("heel_back"), self.heel_back, 0.0, self.sole_length - self.toe_length, _M,
                "the ankle above the heel segment: sole_length - toe_length")
         housing = 0.025 + 0.005
-        within(n("sole_thickness"), self.sole_thickness, 0.005, self.ankle_height - housing, M,
+        within(n("sole_thickness"), self.sole_thickness, 0.005, self.ankle_height - housing, _M,
                f"the sole and a {housing:g} m ankle housing below the ankle_height")
         within(n("ft_sensor_height"), self.ft_sensor_height, self.sole_thickness,
-               self.ankle_height, M, "between the sole_thickness and the ankle_height")
-        within(n("imu_height"), self.imu_height, 0.0, self.neck_height, M,
+               self.ankle_height, _M, "between the sole_thickness and the ankle_height")
+        within(n("imu_height"), self.imu_height, 0.0, self.neck_height, _M,
                "in the trunk, below the neck_height")
         narrowest, width = min(((j, hi - lo) for j, (lo, hi) in LOLA_RANGES_DEG.items()),
                                key=lambda jw: jw[1])
