@@ -15,6 +15,7 @@ from eventwalk.checks import (
     Range,
     check_int,
     check_range,
+    differing_fields,
     field_specs,
     leaf_specs,
     replaced,
@@ -124,6 +125,13 @@ def test_cross_check_runs_after_the_fields() -> None:
     # a field's own range is reported before the cross check sees the record
     with pytest.raises(ConfigError, match="top.inner.count = 9"):
         check(replaced(replaced(Outer(), "inner.count", 9), "inner.gain", 6.0))
+
+
+def test_differing_fields() -> None:
+    o = Outer()
+    assert differing_fields(o, o) == []
+    r = replaced(replaced(o, "inner.gain", 2.0), "rate", 1.5)
+    assert differing_fields(o, r) == ["inner.gain", "rate"]
 
 
 def test_replaced_leaves_the_original() -> None:

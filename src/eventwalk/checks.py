@@ -28,6 +28,7 @@ Errors are :class:`ConfigError`, one line naming the dotted field, its range and
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import numbers
 import typing
@@ -149,6 +150,13 @@ def replaced(record: Any, dotted: str, value: Any) -> Any:
     if rest:
         value = replaced(getattr(record, head), rest, value)
     return dataclasses.replace(record, **{head: value})
+
+
+def differing_fields(a: Any, b: Any) -> list[str]:
+    """The dotted names of the fields in which two records of one type differ."""
+    return [name for name, _ in leaf_specs(type(a))
+            if functools.reduce(getattr, name.split("."), a)
+            != functools.reduce(getattr, name.split("."), b)]
 
 
 def show(value: Any) -> str:

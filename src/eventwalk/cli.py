@@ -17,6 +17,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
+from eventwalk.checks import differing_fields
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
 from eventwalk.config_file import add_config_argument, config_of_args
 
@@ -358,7 +359,7 @@ def cmd_config(args: argparse.Namespace) -> int:
         if args.out is not None or args.force:
             raise UsageError("--out and --force apply to --dump only")
         cfg = load_config(args.check, base)
-        changed = _changed_fields(base, cfg)
+        changed = differing_fields(base, cfg)
         print(f"{args.check}: valid; {len(changed)} value(s) differ from the {args.base} "
               f"defaults{': ' + ', '.join(changed) if changed else ''}")
         return 0
@@ -374,18 +375,6 @@ def cmd_config(args: argparse.Namespace) -> int:
     args.out.write_text(text)
     print(f"wrote {args.out}")
     return 0
-
-
-def _changed_fields(a: Any, b: Any, prefix: str = "") -> list[str]:
-    """The dotted names of the fields in which two configuration records differ."""
-    out = []
-    for f in dataclasses.fields(a):
-        x, y, name = getattr(a, f.name), getattr(b, f.name), prefix + f.name
-        if dataclasses.is_dataclass(x):
-            out += _changed_fields(x, y, name + ".")
-        elif x != y:
-            out.append(name)
-    return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:
