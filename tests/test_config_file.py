@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from eventwalk.checks import Range, leaf_specs, replaced
+from eventwalk.checks import FieldSpec, Range, leaf_specs, replaced
 from eventwalk.config import ConfigError, GaitConfig, RunConfig
 from eventwalk.config_file import (
     MAX_CONFIG_BYTES,
@@ -150,3 +150,19 @@ def test_argparse_helper(tmp_path: Path) -> None:
     p = write(tmp_path, "[control]\nincl_kd = 50.0\n")
     cfg = config_of_args(parser.parse_args(["--config", str(p)]), base)
     assert cfg.control.incl_kd == 50.0 and cfg.gait.n_steps == 9
+
+
+RANGED = [(n, s) for n, s in LEAVES if isinstance(s.rule, Range)]
+
+
+@pytest.mark.parametrize(("name", "spec"), RANGED, ids=[n for n, _ in RANGED])
+def test_every_key_out_of_range_in_a_file_names_file_key_and_range(
+    tmp_path: Path, name: str, spec: FieldSpec
+) -> None:
+    assert isinstance(spec.rule, Range)
+    *sections, key = name.split(".")
+    value = spec.nearest_outside()[1]
+    p = write(tmp_path, f"[{'.'.join(sections)}]\n{key} = {value!r}\n")
+    with pytest.raises(ConfigError) as e:
+        load_config(p)
+    assert str(e.value) == f"{p}: {name} = {value!r} is out of range {spec.rule.text()}"
