@@ -75,6 +75,9 @@ def test_defaults_pass_and_specs_follow_the_declarations() -> None:
         ("inner.count", np.float64(2.0), "top.inner.count must be an integer"),
         ("inner.count", False, "top.inner.count must be an integer"),
         ("inner.count", 6, "top.inner.count = 6 is out of range [1, 5]"),
+        ("inner.count", 10**400, "top.inner.count = 1000000000"),
+        ("inner.gain", 10**400, "top.inner.gain = 1000000000"),
+        ("inner.gain", "x" * 500, "top.inner.gain must be a number in [0, 10] N m/rad, got 'xxx"),
         ("inner.count", np.int64(0), "top.inner.count = 0 is out of range [1, 5]"),
         ("inner.on", 1, "top.inner.on must be true or false, got 1"),
         ("inner.on", "yes", "top.inner.on must be true or false, got 'yes'"),
@@ -116,6 +119,12 @@ def test_bad_values_name_the_field_and_the_range(path: str, value: object, messa
 )
 def test_numpy_scalars_arrays_and_bounds_pass(path: str, value: object) -> None:
     check(replaced(Outer(), path, value))
+
+
+def test_long_values_are_cut_short() -> None:
+    with pytest.raises(ConfigError) as e:
+        check(replaced(Outer(), "inner.gain", "x" * 500))
+    assert len(str(e.value)) < 130 and str(e.value).endswith("xx...")
 
 
 def test_cross_check_runs_after_the_fields() -> None:

@@ -110,6 +110,7 @@ def test_a_subset_over_a_base(tmp_path: Path) -> None:
         ("[gait]\n", None),
         ("[gait\n", "not valid TOML: "),
         ("a = 1\na = 2\n", "not valid TOML: "),
+        ("[gait]\nn_steps = " + "9" * 5000 + "\n", "not valid TOML: a number of over 4300 digits"),
     ],
 )
 def test_bad_files_get_one_line(tmp_path: Path, text: str, message: str | None) -> None:

@@ -38,6 +38,9 @@ from typing import Annotated, Any
 
 import numpy as np
 
+SHOW_CHARS = 60
+"""Longest value quoted in a message."""
+
 
 class ConfigError(ValueError):
     """A configuration value outside its allowed range (one-line message)."""
@@ -163,7 +166,8 @@ def show(value: Any) -> str:
     """A value as the user wrote it (numpy scalars as plain numbers)."""
     if isinstance(value, np.generic):
         value = value.item()
-    return repr(value)
+    text = repr(value)
+    return text if len(text) <= SHOW_CHARS else text[: SHOW_CHARS - 3] + "..."
 
 
 def _is_real(value: Any) -> bool:
@@ -191,9 +195,10 @@ def check_scalar(name: str, value: Any, spec: FieldSpec) -> None:
     if not ok:
         raise ConfigError(f"{name} must be {spec.describe(element=True)}, got {show(value)}")
     if isinstance(rule, Range):
-        if not (math.isfinite(value) and rule.lo <= value <= rule.hi):
+        finite = _is_integer(value) or math.isfinite(value)  # (a huge int overflows a float)
+        if not (finite and rule.lo <= value <= rule.hi):
             raise ConfigError(f"{name} = {show(value)} is out of range {rule.text()}")
-    elif not math.isfinite(value):
+    elif not (_is_integer(value) or math.isfinite(value)):
         raise ConfigError(f"{name} = {show(value)} is not finite")
 
 
