@@ -22,6 +22,7 @@ import dataclasses
 import difflib
 import inspect
 import json
+import sys
 import textwrap
 import tomllib
 from pathlib import Path
@@ -43,15 +44,27 @@ HEADER = """\
 """
 
 
+_DOCS: dict[type, dict[str, str]] = {}
+
+
 def field_docs(cls: type) -> dict[str, str]:
     """The attribute docstrings of a dataclass (the string below each field), by field."""
-    try:
-        tree = ast.parse(textwrap.dedent(inspect.getsource(cls)))
-    except (OSError, TypeError, SyntaxError):
-        return {}
-    body = tree.body[0].body if tree.body and isinstance(tree.body[0], ast.ClassDef) else []
+    if cls not in _DOCS:
+        try:
+            tree = ast.parse(inspect.getsource(sys.modules[cls.__module__]))
+        except (OSError, TypeError, SyntaxError, KeyError):
+            tree = ast.Module(body=[], type_ignores=[])
+        for node in tree.body:  # every class of the module at once: one parse per module
+            if isinstance(node, ast.ClassDef):
+                owner = getattr(sys.modules[cls.__module__], node.name, None)
+                if isinstance(owner, type):
+                    _DOCS[owner] = _attribute_docs(node)
+    return _DOCS.setdefault(cls, {})
+
+
+def _attribute_docs(node: ast.ClassDef) -> dict[str, str]:
     docs: dict[str, str] = {}
-    for stmt, nxt in zip(body, body[1:], strict=False):
+    for stmt, nxt in zip(node.body, node.body[1:], strict=False):
         if (isinstance(stmt, ast.AnnAssign) and isinstance(stmt.target, ast.Name)
                 and isinstance(nxt, ast.Expr) and isinstance(nxt.value, ast.Constant)
                 and isinstance(nxt.value.value, str)):
