@@ -135,8 +135,12 @@ def _eventwalk_imports(path: Path) -> set[str]:
 
 
 def test_no_import_circle_between_config_and_robot_params() -> None:
-    assert "eventwalk.config" not in _eventwalk_imports(SRC / "robot" / "params.py")
+    # every import, type-only ones included: the layers are checks <- robot.params <-
+    # cross_checks <- config
     assert _eventwalk_imports(SRC / "checks.py") == set()
+    assert _eventwalk_imports(SRC / "robot" / "params.py") == {"eventwalk.checks"}
+    assert _eventwalk_imports(SRC / "cross_checks.py") == {"eventwalk.checks",
+                                                           "eventwalk.robot.params"}
     # and robot.params imports on its own, first, in a fresh interpreter
     code = "import eventwalk.robot.params, sys; assert 'eventwalk.config' not in sys.modules"
     subprocess.run([sys.executable, "-c", code], check=True)

@@ -30,7 +30,7 @@ from eventwalk.checks import (
     validate_fields,
     within,
 )
-from eventwalk.cross_checks import check_sections_fit
+from eventwalk.cross_checks import check_feet, check_leg_reach, check_timing
 from eventwalk.robot.params import RobotParams
 
 __all__ = [
@@ -303,7 +303,21 @@ class RunConfig:
         return self
 
     def cross_check(self, prefix: str) -> None:
-        check_sections_fit(self)
+        """The checks across sections (:mod:`eventwalk.cross_checks`)."""
+        g, c, p = self.gait, self.control, self.robot
+        check_leg_reach(p, cog_height=g.cog_height, swing_height=g.swing_height,
+                        step_length=g.step_length, step_width=g.step_width)
+        check_feet(p, step_width=g.step_width, on_sole={
+            "gait.zmp_heel_offset": (g.zmp_heel_offset, "along"),
+            "gait.zmp_toe_offset": (g.zmp_toe_offset, "along"),
+            "gait.zmp_inward_offset": (g.zmp_inward_offset, "across"),
+            "control.cop_back": (c.cop_back, "back"),
+            "control.cop_front": (c.cop_front, "front"),
+            "control.cop_side": (c.cop_side, "side"),
+        })
+        check_timing(t_dsp=g.t_dsp, t_min=self.events.t_min, step_time=g.step_time,
+                     knot_spacing=self.collocation.knot_spacing,
+                     contact_timeconst=p.contact_timeconst, physics_dt=self.sim.physics_dt)
 
     def replace(self, **sections: Any) -> RunConfig:
         """A copy with whole sections or ``mode`` replaced."""

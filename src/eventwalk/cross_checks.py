@@ -1,7 +1,9 @@
 """The checks of a :class:`~eventwalk.config.RunConfig` that involve several sections.
 
-Each field has passed its own range (:mod:`eventwalk.checks`) when these run; each check
-names one field and the range it may take given the others, and says why.
+:meth:`RunConfig.cross_check <eventwalk.config.RunConfig.cross_check>` calls them with the
+fields they read (this module sits below ``config.py``: it imports only the robot's
+parameters). Each field has passed its own range (:mod:`eventwalk.checks`) when these
+run; each check names one field and the range it may take given the others, and says why.
 
 **Leg reach.** The three-mass model's upper-body mass lies ``BODY_MASS_ABOVE_PELVIS``
 above the pelvis joint (the controller's lumping of the default robot gives 5.4 cm; the
@@ -36,12 +38,9 @@ two physics steps (below that the soft contact is not resolved and MuJoCo stiffe
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 from eventwalk.checks import within
-
-if TYPE_CHECKING:
-    from eventwalk.config import RunConfig
+from eventwalk.robot.params import RobotParams
 
 BODY_MASS_ABOVE_PELVIS = 0.05
 """Height of the upper-body mass above the pelvis joint, eq. (1) [m] (the controller plans
@@ -56,50 +55,49 @@ def leg_span(a: float, b: float, knee: float) -> float:
     return math.sqrt(a * a + b * b + 2.0 * a * b * math.cos(knee))
 
 
-def check_sections_fit(cfg: RunConfig) -> None:
-    """Raise :class:`~eventwalk.checks.ConfigError` unless the sections fit together."""
-    _check_leg_reach(cfg)
-    _check_feet(cfg)
-    _check_timing(cfg)
-
-
-def _check_leg_reach(cfg: RunConfig) -> None:
-    g, p = cfg.gait, cfg.robot
+def check_leg_reach(robot: RobotParams, *, cog_height: float, swing_height: float,
+                    step_length: float, step_width: float) -> None:
+    """``gait.cog_height`` within the legs' reach, eqs. (1)-(3); ``gait.swing_height``
+    within the swing leg's fold, eq. (4)."""
+    p = robot
     klo, khi = p.software_range("l_knee")
     d_max = leg_span(p.thigh_length, p.shank_length, min(max(0.0, klo), khi))
     d_min = leg_span(p.thigh_length, p.shank_length, max(abs(klo), abs(khi)))
     base = BODY_MASS_ABOVE_PELVIS + p.pelvis_to_hip + p.ankle_height
-    reach_sq = d_max**2 - (g.step_length / 2) ** 2 - ((g.step_width - p.hip_spacing) / 2) ** 2
+    reach_sq = d_max**2 - (step_length / 2) ** 2 - ((step_width - p.hip_spacing) / 2) ** 2
     hi = base + math.sqrt(reach_sq) if reach_sq > 0.0 else -math.inf
-    within("gait.cog_height", g.cog_height, base + d_min, hi, "m",
+    within("gait.cog_height", cog_height, base + d_min, hi, "m",
            f"the legs, {p.thigh_length:g} + {p.shank_length:g} m with the knee in "
            f"[{math.degrees(klo):.1f}, {math.degrees(khi):.1f}] deg, must reach "
-           f"{g.step_length:g} m steps, {g.step_width:g} m apart: eqs. (1)-(3) of "
+           f"{step_length:g} m steps, {step_width:g} m apart: eqs. (1)-(3) of "
            "eventwalk.cross_checks")
-    h = g.cog_height - base
-    within("gait.swing_height", g.swing_height, 0.01, h - d_min, "m",
+    within("gait.swing_height", swing_height, 0.01, cog_height - base - d_min, "m",
            f"the swing leg folds to {d_min:.3f} m at most, eq. (4) of eventwalk.cross_checks")
 
 
-def _check_feet(cfg: RunConfig) -> None:
-    g, c, p = cfg.gait, cfg.control, cfg.robot
-    within("gait.step_width", g.step_width, p.sole_width + SOLE_GAP, 0.35, "m",
+def check_feet(robot: RobotParams, *, step_width: float,
+               on_sole: dict[str, tuple[float, str]]) -> None:
+    """The soles apart; each ``on_sole`` value ``(x, "along" | "back" | "front" | "side")``
+    on the sole: a ZMP offset from the ankle along it or across it, a CoP bound."""
+    p = robot
+    within("gait.step_width", step_width, p.sole_width + SOLE_GAP, 0.35, "m",
            f"the soles, robot.sole_width = {p.sole_width:g} m, {SOLE_GAP:g} m apart at least")
-    back, front, side = -p.heel_back, p.sole_length - p.heel_back, p.sole_width / 2
-    on_sole = "on the sole: robot.heel_back, robot.sole_length, robot.sole_width"
-    within("gait.zmp_heel_offset", g.zmp_heel_offset, back, front, "m", on_sole)
-    within("gait.zmp_toe_offset", g.zmp_toe_offset, back, front, "m", on_sole)
-    within("gait.zmp_inward_offset", g.zmp_inward_offset, -side, side, "m", on_sole)
-    within("control.cop_back", c.cop_back, 0.0, -back, "m", on_sole)
-    within("control.cop_front", c.cop_front, 0.0, front, "m", on_sole)
-    within("control.cop_side", c.cop_side, 0.0, side, "m", on_sole)
+    back, front, side = p.heel_back, p.sole_length - p.heel_back, p.sole_width / 2
+    bounds = {"along": (-back, front), "back": (0.0, back), "front": (0.0, front),
+              "side": (0.0, side), "across": (-side, side)}
+    for name, (value, kind) in on_sole.items():
+        lo, hi = bounds[kind]
+        within(name, value, lo, hi, "m",
+               "on the sole: robot.heel_back, robot.sole_length, robot.sole_width")
 
 
-def _check_timing(cfg: RunConfig) -> None:
-    g = cfg.gait
-    within("events.t_min", cfg.events.t_min, 0.001, g.t_dsp, "s",
+def check_timing(*, t_dsp: float, t_min: float, step_time: float, knot_spacing: float,
+                 contact_timeconst: float, physics_dt: float) -> None:
+    """``events.t_min`` within the DSP, two knot intervals a step, a contact time constant of
+    two physics steps."""
+    within("events.t_min", t_min, 0.001, t_dsp, "s",
            "at most the planned DSP, gait.dsp_fraction * gait.step_time")
-    within("collocation.knot_spacing", cfg.collocation.knot_spacing, 0.005, g.step_time / 2,
+    within("collocation.knot_spacing", knot_spacing, 0.005, step_time / 2,
            "s", "at least two knot intervals per step, gait.step_time")
-    within("robot.contact_timeconst", cfg.robot.contact_timeconst, 2 * cfg.sim.physics_dt, 0.1,
+    within("robot.contact_timeconst", contact_timeconst, 2 * physics_dt, 0.1,
            "s", "at least two physics steps, 2 sim.control_dt / sim.physics_substeps")
