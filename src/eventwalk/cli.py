@@ -17,8 +17,8 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
-from eventwalk.checks import differing_fields
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
+from eventwalk.config_command import add_config_command, cmd_config
 from eventwalk.config_file import add_config_argument, config_of_args
 
 # config field -> the flag that sets it, so errors name what the user typed
@@ -94,7 +94,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep.add_argument("--workers", type=int, default=None,
                      help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
     add_config_argument(rep)
-    _add_config_command(sub)
+    add_config_command(sub)
     return parser
 
 
@@ -319,61 +319,6 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     for mode, err in res.errors.items():
         print(f"{mode}: sweep failed: {err}")
     print(f"wrote {res.report} ({res.wall_time_s:.1f} s)")
-    return 0
-
-
-CONFIG_BASES = ("walk", "sweep", "reproduce")
-
-
-def _add_config_command(sub: Any) -> None:
-    cfg = sub.add_parser("config", help="write or check a run configuration file (TOML)")
-    what = cfg.add_mutually_exclusive_group(required=True)
-    what.add_argument("--dump", action="store_true",
-                      help="write every tunable with its default, unit and range")
-    what.add_argument("--check", type=Path, metavar="PATH.toml",
-                      help="validate a configuration file and say what it changes")
-    cfg.add_argument("--out", type=Path, default=None, help="write the dump here (default: stdout)")
-    cfg.add_argument("--force", action="store_true", help="overwrite an existing --out file")
-    cfg.add_argument("--for", dest="base", default="walk",
-                     help=f"the defaults of {', '.join(CONFIG_BASES)} (sweep and reproduce walk "
-                          "the platform protocol's 9 steps)")
-
-
-def _config_base(name: str) -> RunConfig:
-    if name not in CONFIG_BASES:
-        raise UsageError(f"--for {name!r} is not one of {', '.join(CONFIG_BASES)}")
-    if name == "walk":
-        return RunConfig()
-    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
-
-    return PLATFORM_CONFIG
-
-
-def cmd_config(args: argparse.Namespace) -> int:
-    """``eventwalk config --dump [--out PATH] [--for walk|sweep|reproduce]`` or
-    ``--check PATH``."""
-    from eventwalk.config_file import dump_config, load_config
-
-    base = _config_base(args.base)
-    if args.check is not None:
-        if args.out is not None or args.force:
-            raise UsageError("--out and --force apply to --dump only")
-        cfg = load_config(args.check, base)
-        changed = differing_fields(base, cfg)
-        print(f"{args.check}: valid; {len(changed)} value(s) differ from the {args.base} "
-              f"defaults{': ' + ', '.join(changed) if changed else ''}")
-        return 0
-    text = dump_config(base, base)
-    if args.out is None:
-        sys.stdout.write(text)
-        return 0
-    if args.out.is_dir():
-        raise UsageError(f"--out {args.out} is a folder, expected a file")
-    if args.out.exists() and not args.force:
-        raise UsageError(f"--out {args.out} exists (--force overwrites it)")
-    _check_writable("--out", args.out)
-    args.out.write_text(text)
-    print(f"wrote {args.out}")
     return 0
 
 
