@@ -34,7 +34,7 @@ def add_config_command(sub: Any) -> None:
                       help="validate a configuration file and say what it changes")
     cfg.add_argument("--out", type=Path, default=None, help="write the dump here (default: stdout)")
     cfg.add_argument("--force", action="store_true", help="overwrite an existing --out file")
-    cfg.add_argument("--for", dest="base", default="walk",
+    cfg.add_argument("--for", dest="base", default="walk", metavar="COMMAND",
                      help=f"the defaults of {', '.join(CONFIG_BASES)} (sweep and reproduce walk "
                           "the platform protocol's 9 steps)")
 
