@@ -40,6 +40,7 @@ __all__ = [
     "ControlConfig",
     "EventConfig",
     "GaitConfig",
+    "HeightConfig",
     "RunConfig",
     "SimConfig",
     "check_int",
@@ -271,7 +272,38 @@ class SimConfig:
         validate_fields(self, "sim")
 
 
-MODES = ("normal", "impact", "impact+glide")
+@dataclass(frozen=True)
+class HeightConfig:
+    """The mode ``impact+glide+height``: the body lowered into a glide (issue 10; the
+    :mod:`eventwalk.planning.height_plan`, :mod:`eventwalk.phases.glide_height`)."""
+
+    swing_slack: Annotated[float, Range(0.0, 0.2, "m")] = 0.03
+    """In a glide the swing leg keeps this much vertical reach below its commanded foot;
+    the upper body is lowered for the rest of the foot's descent [m]."""
+    stance_margin: Annotated[float, Range(0.0, 0.1, "m")] = 0.01
+    """The body is lowered no closer than this to the stance leg's lowest pose (joint
+    ranges, knee torque; :mod:`eventwalk.planning.leg_reach`) [m]."""
+    max_acc: Annotated[float, Range(0.1, 9.0, "m/s^2")] = 3.0
+    """Largest vertical acceleration of the planned lowering and return [m/s^2]."""
+    min_time: Annotated[float, Range(0.005, 1.0, "s")] = 0.05
+    """Shortest duration of a lowering ramp (replanned every cycle of the glide) [s]."""
+    return_steps: Annotated[int, Range(1, 6)] = 1
+    """Steps after the touchdown over which the body returns to the nominal height above
+    the new ground (1: with the support height's own blend, over the next step)."""
+    lower_speed: Annotated[float, Range(0.0, 3.0, "m/s")] = 1.0
+    """Speed at which the force control lowers a gliding swing foot at most [m/s] (in this
+    mode instead of ``events.glide_lower_speed``: a deep drop must be found quickly, the CoG
+    runs ahead of the stance foot while it is sought)."""
+    max_depth: Annotated[float, Range(0.0, 0.5, "m")] = 0.30
+    """Clamp on how far the force control may lower a gliding swing foot [m] (in this mode
+    instead of ``control.max_glide_dz``; the legs' reach limits it first)."""
+
+    def validate(self) -> None:
+        """Raise :class:`ConfigError` unless every field is in its range."""
+        validate_fields(self, "height")
+
+
+MODES = ("normal", "impact", "impact+glide", "impact+glide+height")
 
 
 @dataclass(frozen=True)
@@ -280,21 +312,29 @@ class RunConfig:
 
     mode: Annotated[str, OneOf(MODES)] = "normal"
     """Control mode: ``normal`` (clock-timed), ``impact`` (early contacts), ``impact+glide``
-    (early and late contacts)."""
+    (early and late contacts), ``impact+glide+height`` (and the body lowered into a glide,
+    beyond the paper)."""
     gait: GaitConfig = field(default_factory=GaitConfig)
     collocation: CollocationConfig = field(default_factory=CollocationConfig)
     control: ControlConfig = field(default_factory=ControlConfig)
     events: EventConfig = field(default_factory=EventConfig)
     sim: SimConfig = field(default_factory=SimConfig)
     robot: RobotParams = field(default_factory=RobotParams)
+    height: HeightConfig = field(default_factory=HeightConfig)
+    """Used by ``impact+glide+height`` only (and only then part of :meth:`digest`)."""
 
     @property
     def impact_enabled(self) -> bool:
-        return self.mode in ("impact", "impact+glide")
+        return self.mode in ("impact", "impact+glide", "impact+glide+height")
 
     @property
     def glide_enabled(self) -> bool:
-        return self.mode == "impact+glide"
+        return self.mode in ("impact+glide", "impact+glide+height")
+
+    @property
+    def height_enabled(self) -> bool:
+        """The body is lowered into a glide (``impact+glide+height``)."""
+        return self.mode == "impact+glide+height"
 
     def validate(self) -> RunConfig:
         """``self`` if every field is in its range and the sections fit together
@@ -327,6 +367,11 @@ class RunConfig:
         return dataclasses.asdict(self)
 
     def digest(self) -> str:
-        """A stable hash of every value (used as part of a sweep's cache key)."""
-        text = json.dumps(self.to_dict(), sort_keys=True, default=str)
+        """A stable hash of every value that acts in the mode (a sweep's cache key; the
+        ``height`` section only in ``impact+glide+height``, so the paper's modes keep
+        their keys)."""
+        values = self.to_dict()
+        if not self.height_enabled:
+            del values["height"]
+        text = json.dumps(values, sort_keys=True, default=str)
         return hashlib.sha256(text.encode()).hexdigest()[:16]

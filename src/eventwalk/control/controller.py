@@ -25,6 +25,7 @@ kinematics library on its own copy of the robot model (inside the estimator).
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import NamedTuple
 
@@ -43,6 +44,8 @@ from eventwalk.phases.base import Command, PhaseFeedback, StepEvent
 from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
 from eventwalk.planning.footsteps import plan_straight
+from eventwalk.planning.height_plan import HeightPlan
+from eventwalk.planning.leg_reach import LegMargins, LegReach, margins
 from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.records import CommandRecord, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
@@ -162,9 +165,22 @@ class WalkingController:
             gait, cfg.collocation, self.masses, plan_straight(gait, left0, right0),
             left0=left0, right0=right0,
         )  # fmt: skip
+        if cfg.height_enabled:  # impact+glide+height: the body's height plan in the pattern
+            self.pattern.height_plan = HeightPlan()
         self.pattern.start()
         self.machine = PhaseMachine(cfg, self.pattern)
-        self.descent = SwingDescent(cfg.control, cfg.events, self.dt)
+        self.reach = LegReach(p) if cfg.height_enabled else None
+        """The legs' reach (impact+glide+height: the glide lowers the body by the margins)."""
+        if self.reach is None:
+            self.descent = SwingDescent(cfg.control, cfg.events, self.dt)
+        else:  # the body's lowering is the height plan's, the foot's depth the legs' reach
+            self.descent = SwingDescent(
+                dataclasses.replace(cfg.control, max_glide_dz=cfg.height.max_depth),
+                dataclasses.replace(
+                    cfg.events, glide_body_share=0.0, glide_lower_speed=cfg.height.lower_speed
+                ),
+                self.dt,
+            )  # fmt: skip
         self.swing_height = SwingHeightFeedback(cfg.control, self.dt)
         self.contacts = ContactDetector(cfg.events)
         # the swing foot's yield on an early touch is an early-contact response: not in
@@ -229,7 +245,7 @@ class WalkingController:
         self._q_last = sol.q
         self.joint_limit |= sol.limited
         self.limited_joints.update(sol.limited_joints)
-        self._feedback = self._phase_feedback(est, lowering)
+        self._feedback = self._phase_feedback(est, lowering, self._leg_margins(cmd, targets))
         self.telemetry = self._telemetry(cmd, contact, est, offsets, com, sol.limited)
         return CommandRecord(sol.q, qd)
 
@@ -377,6 +393,13 @@ class WalkingController:
         sw = cmd.swing
         if sw is not None and cmd.phase == PhaseName.SSP and not self._ankle_clear(res, sw):
             res = self._toe_off(res, sw, x)
+        elif self.reach is not None and cmd.phase == PhaseName.DSP:
+            # impact+glide+height: after a deep drop the body is low and far ahead of the
+            # foot still up on the step; in the (shortened) DSP that trailing foot rolls
+            # onto its toe too, rather than its ankle reaching the limit
+            rear = Side.LEFT if cmd.foot_left[0] < cmd.foot_right[0] else Side.RIGHT
+            if not self._ankle_clear(res, rear):
+                res = self._toe_off(res, rear, x)
         return res
 
     def _ankle_clear(self, res: ik.IKResult, swing: Side) -> bool:
@@ -461,9 +484,26 @@ class WalkingController:
         self._qn_prev = qn
         return self._qd.copy()
 
-    def _phase_feedback(self, est: Estimate, lowering: SwingLowering | None) -> PhaseFeedback:
-        """Where the feet are (ground points by the kinematics from the supporting foot) and
-        the latest lowering of each foot, for the phases of the next cycle."""
+    def _leg_margins(self, cmd: Command, x: LegTargets) -> LegMargins | None:
+        """In a glide of ``impact+glide+height``: the swing leg's slack and the stance leg's
+        room of this command (:func:`~eventwalk.planning.leg_reach.margins`; the hips of the
+        upright body)."""
+        sw = cmd.swing
+        if self.reach is None or not cmd.lower_swing or sw is None:
+            return None
+        b0, b1, b2 = x.body
+        p = self.robot
+        half = 0.5 * p.hip_spacing
+        hip = {s: (b0, b1 + s.sign * half, b2 - p.pelvis_to_hip) for s in SIDES}
+        ankle = {Side.LEFT: x.ankle_left, Side.RIGHT: x.ankle_right}
+        return margins(self.reach, hip[sw], ankle[sw], hip[sw.other], ankle[sw.other])
+
+    def _phase_feedback(
+        self, est: Estimate, lowering: SwingLowering | None, leg: LegMargins | None
+    ) -> PhaseFeedback:
+        """Where the feet are (ground points by the kinematics from the supporting foot),
+        the latest lowering of each foot and the legs' margins, for the phases of the next
+        cycle."""
         ah = self.robot.ankle_height
         al, ar = est.ankle_left, est.ankle_right
         offset = self._feedback.swing_offset
@@ -472,6 +512,7 @@ class WalkingController:
         return PhaseFeedback(
             {Side.LEFT: (al[0], al[1], al[2] - ah), Side.RIGHT: (ar[0], ar[1], ar[2] - ah)},
             offset,
+            leg,
         )
 
     def _telemetry(

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 from typing import Any, ClassVar, NamedTuple
 
 from eventwalk.config import RunConfig
+from eventwalk.planning.leg_reach import LegMargins
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
 from eventwalk.types import SIDES, FloatArray, PhaseName, Side
 
@@ -108,10 +109,13 @@ class PhaseFeedback(NamedTuple):
             actually stopped.
         swing_offset: each foot's latest vertical offset by the force control's lowering
             (the glide's descent) [m].
+        margins: the legs' vertical margins of the glide's command (swing reach, stance
+            room; ``impact+glide+height`` only, else ``None``).
     """
 
     feet_measured: dict[Side, Vec3]
     swing_offset: dict[Side, float]
+    margins: LegMargins | None = None
 
 
 NO_FEEDBACK = PhaseFeedback({}, {s: 0.0 for s in SIDES})

@@ -151,6 +151,7 @@ class Glide(Phase):
                 float(st.cog_vel[i]),
                 float(st.cog_acc[i]),
                 cfg.events.energy_k,
+                z=self.pendulum_height(ctx),
             )
             if out is not None:
                 # blended in from the planned foothold (no velocity step at the start)
@@ -178,6 +179,16 @@ class Glide(Phase):
             swing=st.swing,
             lower_swing=True,
         )
+
+    # ---------------------------------------------------------------- hooks
+    def pendulum_height(self, ctx: PhaseContext) -> float | None:
+        """The pendulum height of eqs. (7)-(9) now (``None``: the one stored at the glide's
+        start; a variant lowering the body returns the actual one)."""
+        return None
+
+    def settle_height(self, ctx: PhaseContext, step: int) -> None:
+        """On contact, before the CoG is replanned: plan the body's height from here (a
+        variant lowering the body plans its return; the glide phase: nothing)."""
 
     # ---------------------------------------------------------------- contact
     def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> PhaseName | None:
@@ -222,6 +233,7 @@ class Glide(Phase):
         dsp = tl.end_ramps_with_segment(probe)
         pattern.override_zmp(probe, dsp_zmp(t, st.zmp, dsp.zmp1, max(dsp.t1 - t, dt)))
         # the CoG from the glide's state over the new horizon
+        self.settle_height(ctx, st.step)
         ctx.replanned_step = dsp.step
         ctx.replan_from_last()
         # eq. (10): after a long glide, footstep n+1 too

@@ -13,6 +13,9 @@ impact         -> impact phase (eq. 2)      ignored (clock)
 impact+glide   -> impact phase (eq. 2)      -> glide phase (eqs. 3-10)
 ============== ============================ ==============================
 
+``impact+glide+height`` (beyond the paper, issue 10) has the transitions of ``impact+glide``;
+its glide phase lowers the body too (:mod:`~eventwalk.phases.glide_height`).
+
 The machine also keeps each step's touchdown record (``nominal``/``early``/``late``, the
 contact time and the glide duration).
 """
@@ -31,6 +34,7 @@ from eventwalk.phases.base import (
 )
 from eventwalk.phases.dsp import DSP
 from eventwalk.phases.glide import Glide
+from eventwalk.phases.glide_height import HeightGlide
 from eventwalk.phases.impact import Impact
 from eventwalk.phases.ssp import SSP
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
@@ -62,7 +66,7 @@ class PhaseMachine:
             PhaseName.DSP: DSP(),
             PhaseName.SSP: SSP(cfg.impact_enabled, cfg.glide_enabled),
             PhaseName.IMPACT: Impact(),
-            PhaseName.GLIDE: Glide(),
+            PhaseName.GLIDE: HeightGlide(cfg.height) if cfg.height_enabled else Glide(),
         }
         self.phases.update(extra_phases or {})
         self.ctx = PhaseContext(cfg=cfg, pattern=pattern)

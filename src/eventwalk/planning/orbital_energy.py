@@ -93,6 +93,7 @@ def glide_foothold(
     xdd: float,
     k: float,
     g: float = GRAVITY,
+    z: float | None = None,
 ) -> tuple[float, float] | None:
     """The modified swing foothold and its velocity, eqs. (7)-(9).
 
@@ -101,16 +102,20 @@ def glide_foothold(
         x_foot: the planned swing foothold.
         x, xd, xdd: the CoG now.
         k: the heuristic factor of eq. (8) (paper: 0.75).
+        z: the pendulum's height now, when the body is lowered in the glide (default: the
+            stored ``ref.z``): eqs. (7) and (9) take the actual height,
+            ``x_P = x + s sqrt((z(t)/g)(xd^2 - E_ref))``.
 
     Returns:
         ``(x*_foot, xd*_foot)``, or ``None`` when eq. (7) has no real root (hold the foot).
     """
-    x_p = energy_pivot(x, xd, ref.e_ref, ref.z, ref.direction, g)
+    h = ref.z if z is None else z
+    x_p = energy_pivot(x, xd, ref.e_ref, h, ref.direction, g)
     if x_p is None:
         return None
     pos = x_foot + (x - ref.n_x) + k * ((x_p - x) - (ref.n_xp - ref.n_x))
     d = x_p - x
-    vel = xd + (k * (ref.z / g) * xd * xdd / d if d != 0.0 else 0.0)
+    vel = xd + (k * (h / g) * xd * xdd / d if d != 0.0 else 0.0)
     return pos, vel
 
 

@@ -9,8 +9,10 @@ motion (x and y together, one factorization) over the horizon ``[t_now, T]`` by 
     a(t) xdd_b + b(t) x_b = r(t),  a = -(z_b - z_p),  b = zdd_b + g,
 
 with the feet on their planned trajectories and ``z_b = z_s + cog_height`` (support height
-plan, constant on flat ground). The ODE rows are weighted by ``m_b / sum_i m_i (zdd_i + g)``
-so that each residual is exactly the ZMP error it causes (the least-squares solution keeps the
+plan, constant on flat ground), plus the offset ``dz`` of a
+:class:`~eventwalk.planning.height_plan.HeightPlan` when one is attached
+(``height_plan``). The ODE rows are weighted by ``m_b / sum_i m_i (zdd_i + g)`` so that
+each residual is exactly the ZMP error it causes (the least-squares solution keeps the
 ZMP implied by the three masses as close to the reference as the boundary conditions allow).
 
 Boundary conditions: ``x_b(t_now)``, ``xd_b(t_now)`` hard (the running trajectory's), the
@@ -48,6 +50,7 @@ from numpy.typing import ArrayLike
 from eventwalk.config import CollocationConfig, GaitConfig
 from eventwalk.planning.collocation import CollocationGrid, EndRow, SplineTrajectory
 from eventwalk.planning.footsteps import Footstep
+from eventwalk.planning.height_plan import HeightPlan
 from eventwalk.planning.swing_foot import PiecewiseQuintic
 from eventwalk.planning.three_mass import (
     ThreeMassParams,
@@ -152,6 +155,8 @@ class PatternGenerator:
         self.masses = masses
         self.timeline = Timeline(gait, footsteps, left0, right0, t_start)
         self.plan: SplineTrajectory | None = None
+        self.height_plan: HeightPlan | None = None
+        """The upper body's height offset beyond the support height (``None``: none)."""
 
     # ------------------------------------------------------------------ planning
     @property
@@ -173,6 +178,10 @@ class PatternGenerator:
         refs = self.timeline.evaluate(t)
         z_b = refs.support_height + self.gait.cog_height
         zdd_b = refs.support_height_acc
+        if self.height_plan is not None:
+            dz, _, dzdd = self.height_plan.evaluate(np.asarray(t, dtype=np.float64))
+            z_b = z_b + dz
+            zdd_b = zdd_b + dzdd
         z_p = refs.zmp_height
         a, b = ode_coefficients(prm, z_b, zdd_b, z_p)
         fz = refs.feet_pos[:, :, 2] + prm.foot_height
@@ -332,6 +341,9 @@ class PatternGenerator:
             zmp = np.array((z0 + s * d0, z1 + s * d1))
         (p0, p1), (v0, v1), (a0, a1) = plan.state_rows(t).tolist()
         z, zd, zdd = tl.support_height(t)
+        if self.height_plan is not None:
+            dz, dzd, dzdd = self.height_plan.evaluate(float(t))
+            z, zd, zdd = z + dz, zd + dzd, zdd + dzdd
         lp, lv, la = seg.left, _ZERO3, _ZERO3
         rp, rv, ra = seg.right, _ZERO3, _ZERO3
         if seg.kind == "SSP":

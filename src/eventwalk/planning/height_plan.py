@@ -1,0 +1,93 @@
+"""The upper body's height plan beyond the support height: lowering into a glide (issue 10).
+
+The pattern's upper-body height is ``z_b(t) = z_s(t) + h + dz(t)``: the support height plan
+``z_s`` of the timeline, the nominal CoG height ``h`` and the offset ``dz`` of this plan
+(zero unless ``impact+glide+height`` lowers the body). The pattern generator adds ``dz`` and
+``dzdd`` to ``z_b`` and ``zdd_b`` wherever it evaluates eq. (1) (the collocation's ODE rows
+``a = -(z_b - z_p)``, ``b = zdd_b + g``, the glide phase's integration, the 1 kHz sample), so
+the ZMP the three masses imply stays the reference while the body moves vertically.
+
+The offset is one quintic piece, rest-to-rest at its end (before ``t0`` it holds its start
+value, after ``t1`` its end value)::
+
+    dz(t0 + u) = sum_k c_k u^k,   (c_0, c_1, 2 c_2) = (dz_0, dzd_0, dzdd_0),
+    dz(t1) = dz_1,  dzd(t1) = dzdd(t1) = 0                                         (H1)
+
+:meth:`HeightPlan.ramp` replaces it from the running state, so the height is C2 through
+every replan. Its duration for a change ``D`` is at least ``sqrt(c D / a_max)`` (``c = 10 /
+sqrt(3)``, the rest-to-rest quintic's peak acceleration ``c D / T^2``), so ``|zdd|`` stays
+about ``a_max`` (``b = g + zdd`` then stays well positive).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, overload
+
+import numpy as np
+
+from eventwalk.types import FloatArray
+
+QUINTIC_PEAK = 10.0 / math.sqrt(3.0)
+"""Peak acceleration of the rest-to-rest quintic over ``[0, T]`` is ``QUINTIC_PEAK D / T^2``."""
+
+
+def ramp_duration(change: float, max_acc: float, min_time: float) -> float:
+    """The shortest duration >= ``min_time`` whose rest-to-rest quintic over ``change``
+    keeps ``|zdd| <= max_acc`` (H1)."""
+    return max(min_time, math.sqrt(QUINTIC_PEAK * abs(change) / max_acc))
+
+
+class HeightPlan:
+    """The offset ``dz(t)`` of the upper body's height (module doc); zero when made."""
+
+    def __init__(self) -> None:
+        self.t0 = 0.0
+        self.t1 = 0.0
+        self.coef: FloatArray = np.zeros(6)
+        """``c_0 .. c_5`` of H1 in ``u = t - t0``."""
+
+    @property
+    def target(self) -> float:
+        """The offset the running piece ends at [m]."""
+        return self._value(self.t1 - self.t0)
+
+    def _value(self, u: float) -> float:
+        return float(np.polynomial.polynomial.polyval(u, self.coef))
+
+    @overload
+    def evaluate(self, t: float) -> tuple[float, float, float]: ...
+
+    @overload
+    def evaluate(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]: ...
+
+    def evaluate(
+        self, t: float | FloatArray
+    ) -> tuple[float, float, float] | tuple[FloatArray, FloatArray, FloatArray]:
+        """``dz``, ``dzd``, ``dzdd`` at ``t`` (floats for a float, arrays for an array)."""
+        c = self.coef
+        scalar = isinstance(t, float)
+        u: Any = np.clip(np.asarray(t, dtype=np.float64) - self.t0, 0.0, self.t1 - self.t0)
+        inside: Any = (np.asarray(t) >= self.t0) & (np.asarray(t) < self.t1)
+        z = ((((c[5] * u + c[4]) * u + c[3]) * u + c[2]) * u + c[1]) * u + c[0]
+        zd = (((5.0 * c[5] * u + 4.0 * c[4]) * u + 3.0 * c[3]) * u + 2.0 * c[2]) * u + c[1]
+        zdd = ((20.0 * c[5] * u + 12.0 * c[4]) * u + 6.0 * c[3]) * u + 2.0 * c[2]
+        zd = np.where(inside, zd, 0.0)
+        zdd = np.where(inside, zdd, 0.0)
+        if scalar:
+            return float(z), float(zd), float(zdd)
+        return z, zd, zdd
+
+    def ramp(self, t: float, end: float, duration: float) -> None:
+        """Replace the plan from ``t`` on by H1 from the running state to ``end``, at rest
+        after ``duration`` [s]."""
+        z0, v0, a0 = self.evaluate(float(t))
+        T = max(duration, 1e-6)
+        lhs = np.array(
+            [[T**3, T**4, T**5], [3 * T**2, 4 * T**3, 5 * T**4], [6 * T, 12 * T**2, 20 * T**3]]
+        )
+        rhs = np.array([end - z0 - v0 * T - 0.5 * a0 * T * T, -v0 - a0 * T, -a0])
+        c345 = np.linalg.solve(lhs, rhs)
+        self.coef = np.array([z0, v0, 0.5 * a0, *c345.tolist()])
+        self.t0 = float(t)
+        self.t1 = float(t) + T
