@@ -166,7 +166,7 @@ class WalkingController:
             left0=left0, right0=right0,
         )  # fmt: skip
         if cfg.height_enabled:  # impact+glide+height: the body's height plan in the pattern
-            self.pattern.height_plan = HeightPlan()
+            self.pattern.height_plan = HeightPlan(self.pattern.timeline.support_height)
         self.pattern.start()
         self.machine = PhaseMachine(cfg, self.pattern)
         self.reach = LegReach(p) if cfg.height_enabled else None

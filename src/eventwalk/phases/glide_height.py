@@ -85,5 +85,6 @@ class HeightGlide(Glide):
         tl = ctx.pattern.timeline
         nxt = min(step + 1, len(ctx.pattern.footsteps) - 1)
         end = tl.step_end(nxt) + (self.height.return_steps - 1) * ctx.cfg.gait.step_time
-        plan.ramp(ctx.t, 0.0, max(end - ctx.t, self.height.min_time))
+        found = ctx.pattern.footsteps[step].pos
+        plan.return_to(ctx.t, float(found[2]), max(end - ctx.t, self.height.min_time))
         self.target = 0.0

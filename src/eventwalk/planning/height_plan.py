@@ -13,6 +13,16 @@ value, after ``t1`` its end value)::
     dz(t0 + u) = sum_k c_k u^k,   (c_0, c_1, 2 c_2) = (dz_0, dzd_0, dzdd_0),
     dz(t1) = dz_1,  dzd(t1) = dzdd(t1) = 0                                         (H1)
 
+After a touchdown the body is planned back to the nominal height above the new ground
+``z_new`` (:meth:`HeightPlan.return_to`): the *body's* height ``z_b`` follows H1 from where it
+is to ``z_new + h`` while the support height blends to ``z_new`` over the same window, so
+the offset is the quintic less the support blend still to come::
+
+    dz(t) = P(t) - (z_s(t) - z_new),   P: H1 from z_b(t0) - z_new - h to 0          (H2)
+
+(one monotone ramp of the body when it moves down at the touchdown; ``dz = 0`` once both
+have ended).
+
 :meth:`HeightPlan.ramp` replaces it from the running state, so the height is C2 through
 every replan. Its duration for a change ``D`` is at least ``sqrt(c D / a_max)`` (``c = 10 /
 sqrt(3)``, the rest-to-rest quintic's peak acceleration ``c D / T^2``), so ``|zdd|`` stays
@@ -22,6 +32,7 @@ about ``a_max`` (``b = g + zdd`` then stays well positive).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from typing import Any, overload
 
 import numpy as np
@@ -38,10 +49,21 @@ def ramp_duration(change: float, max_acc: float, min_time: float) -> float:
     return max(min_time, math.sqrt(QUINTIC_PEAK * abs(change) / max_acc))
 
 
-class HeightPlan:
-    """The offset ``dz(t)`` of the upper body's height (module doc); zero when made."""
+Support = Callable[[Any], tuple[Any, Any, Any]]
+"""The support height plan ``z_s, zd_s, zdd_s`` at a time or times (the timeline's)."""
 
-    def __init__(self) -> None:
+
+class HeightPlan:
+    """The offset ``dz(t)`` of the upper body's height (module doc); zero when made.
+
+    Args:
+        support: the support height plan (for H2).
+    """
+
+    def __init__(self, support: Support) -> None:
+        self.support = support
+        self.ground: float | None = None
+        """``z_new`` of a running H2 return (``None``: the piece is H1 alone)."""
         self.t0 = 0.0
         self.t1 = 0.0
         self.coef: FloatArray = np.zeros(6)
@@ -74,6 +96,11 @@ class HeightPlan:
         zdd = ((20.0 * c[5] * u + 12.0 * c[4]) * u + 6.0 * c[3]) * u + 2.0 * c[2]
         zd = np.where(inside, zd, 0.0)
         zdd = np.where(inside, zdd, 0.0)
+        if self.ground is not None:  # H2: less the support blend still to come
+            zs, zsd, zsdd = self.support(t)
+            z = z - np.where(inside, zs - self.ground, 0.0)
+            zd = zd - np.where(inside, zsd, 0.0)
+            zdd = zdd - np.where(inside, zsdd, 0.0)
         if scalar:
             return float(z), float(zd), float(zdd)
         return z, zd, zdd
@@ -82,6 +109,21 @@ class HeightPlan:
         """Replace the plan from ``t`` on by H1 from the running state to ``end``, at rest
         after ``duration`` [s]."""
         z0, v0, a0 = self.evaluate(float(t))
+        self.ground = None
+        self._quintic(t, (z0, v0, a0), end, duration)
+
+    def return_to(self, t: float, ground: float, duration: float) -> None:
+        """Replace the plan from ``t`` on by H2: the body back at the nominal height above
+        ``ground`` after ``duration`` [s] (the support height blending there meanwhile)."""
+        z0, v0, a0 = self.evaluate(float(t))
+        zs, zsd, zsdd = self.support(float(t))
+        self._quintic(t, (z0 + zs - ground, v0 + zsd, a0 + zsdd), 0.0, duration)
+        self.ground = ground
+
+    def _quintic(
+        self, t: float, start: tuple[float, float, float], end: float, duration: float
+    ) -> None:
+        z0, v0, a0 = start
         T = max(duration, 1e-6)
         lhs = np.array(
             [[T**3, T**4, T**5], [3 * T**2, 4 * T**3, 5 * T**4], [6 * T, 12 * T**2, 20 * T**3]]
