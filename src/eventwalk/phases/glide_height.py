@@ -64,7 +64,7 @@ class HeightGlide(Glide):
             dz = plan.evaluate(ctx.t)[0]
             want = min(self.target, dz - max(hc.swing_slack - margins.swing_slack, 0.0))
             lowest = dz - max(margins.stance_room - hc.stance_margin, 0.0)
-            target = max(want, min(lowest, self.target))
+            target = max(want, lowest)
             if target != self.target:
                 self.target = target
                 plan.ramp(ctx.t, target, ramp_duration(target - dz, hc.max_acc, hc.min_time))
