@@ -277,19 +277,23 @@ class HeightConfig:
     """The mode ``impact+glide+height``: the body lowered into a glide (issue 10; the
     :mod:`eventwalk.planning.height_plan`, :mod:`eventwalk.phases.glide_height`)."""
 
-    swing_slack: Annotated[float, Range(0.0, 0.2, "m")] = 0.03
+    swing_slack: Annotated[float, Range(0.0, 0.2, "m")] = 0.06
     """In a glide the swing leg keeps this much vertical reach below its commanded foot;
     the upper body is lowered for the rest of the foot's descent [m]."""
-    stance_margin: Annotated[float, Range(0.0, 0.1, "m")] = 0.01
+    stance_margin: Annotated[float, Range(0.0, 0.1, "m")] = 0.025
     """The body is lowered no closer than this to the stance leg's lowest pose (joint
     ranges, knee torque; :mod:`eventwalk.planning.leg_reach`) [m]."""
-    max_acc: Annotated[float, Range(0.1, 9.0, "m/s^2")] = 3.0
+    max_acc: Annotated[float, Range(0.1, 9.0, "m/s^2")] = 8.0
     """Largest vertical acceleration of the planned lowering and return [m/s^2]."""
-    min_time: Annotated[float, Range(0.005, 1.0, "s")] = 0.05
+    min_time: Annotated[float, Range(0.005, 1.0, "s")] = 0.02
     """Shortest duration of a lowering ramp (replanned every cycle of the glide) [s]."""
     return_steps: Annotated[int, Range(1, 6)] = 1
     """Steps after the touchdown over which the body returns to the nominal height above
     the new ground (1: with the support height's own blend, over the next step)."""
+    settle_dsp: Annotated[float, Range(0.001, 0.5, "s")] = 0.08
+    """Shortest DSP after a glide (eq. 3's ``t_min`` in this mode) [s]: the new foot takes
+    the load before the one still up on the step lifts (with ``events.t_min``, 1 ms, the
+    robot falls in the steps after drops of 9-10 cm)."""
     lower_speed: Annotated[float, Range(0.0, 3.0, "m/s")] = 1.0
     """Speed at which the force control lowers a gliding swing foot at most [m/s] (in this
     mode instead of ``events.glide_lower_speed``: a deep drop must be found quickly, the CoG

@@ -71,7 +71,9 @@ def test_the_return_is_one_ramp_of_the_body_to_the_new_ground() -> None:
     plan.ramp(0.0, -0.04, 0.2)  # lowered by 4 cm by the touchdown at 0.2
     state = plan.evaluate(0.2)
     plan.return_to(0.2, -0.1, 0.8)
-    assert plan.evaluate(0.2) == pytest.approx(state, abs=1e-12)  # continuous at the switch
+    after = plan.evaluate(0.2)
+    assert after[:2] == pytest.approx(state[:2], abs=1e-12)  # continuous at the switch
+    assert after[2] == pytest.approx(float(support(0.2)[2]) * -1.0, abs=1e-9)  # body at 0 acc
     t = np.linspace(0.2, 1.2, 2001)
     dz = plan.evaluate(t)[0]
     body = np.asarray(support(t)[0]) + dz

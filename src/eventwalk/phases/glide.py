@@ -186,6 +186,10 @@ class Glide(Phase):
         start; a variant lowering the body returns the actual one)."""
         return None
 
+    def min_dsp(self, ctx: PhaseContext) -> float:
+        """``t_min`` of eq. (3): the shortest DSP after the glide."""
+        return ctx.cfg.events.t_min
+
     def settle_height(self, ctx: PhaseContext, step: int) -> None:
         """On contact, before the CoG is replanned: plan the body's height from here (a
         variant lowering the body plans its return; the glide phase: nothing)."""
@@ -225,7 +229,7 @@ class Glide(Phase):
         pattern.set_foothold(st.step, found)
         # eq. (3): the shortened DSP; eq. (5): its ZMP from where it is to the new foot
         t_d = cfg.gait.t_dsp
-        t_star = shortened_dsp(t_d, t_g, cfg.events.t_min)
+        t_star = shortened_dsp(t_d, t_g, self.min_dsp(ctx))
         probe = t + 0.5 * dt
         dsp = tl.segment_at(probe)
         if dsp.kind == "DSP" and t_d - t_star > 0.0:

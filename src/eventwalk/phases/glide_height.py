@@ -61,13 +61,14 @@ class HeightGlide(Glide):
         if margins is not None:
             hc = self.height
             plan = self._plan(ctx)
-            dz = plan.evaluate(ctx.t)[0]
+            dz, dzd, _ = plan.evaluate(ctx.t)
             want = min(self.target, dz - max(hc.swing_slack - margins.swing_slack, 0.0))
             lowest = dz - max(margins.stance_room - hc.stance_margin, 0.0)
             target = max(want, lowest)
             if target != self.target:
                 self.target = target
-                plan.ramp(ctx.t, target, ramp_duration(target - dz, hc.max_acc, hc.min_time))
+                duration = ramp_duration(target - dz, hc.max_acc, hc.min_time, dzd)
+                plan.ramp(ctx.t, target, duration)
                 sample = ctx.pattern.sample(ctx.t)
         return super().command(ctx, sample)
 
@@ -77,6 +78,12 @@ class HeightGlide(Glide):
         st = self.state
         depth = 0.0 if st is None else -ctx.feedback.swing_offset[st.swing]
         return ctx.cfg.gait.cog_height + self._plan(ctx).evaluate(ctx.t)[0] + depth
+
+    def min_dsp(self, ctx: PhaseContext) -> float:
+        """Eq. (3)'s ``t_min``, at least ``HeightConfig.settle_dsp``: after a deep drop the
+        body, low and far ahead of the foot still up on the step, takes the load on the new
+        foot before that one lifts."""
+        return max(ctx.cfg.events.t_min, self.height.settle_dsp)
 
     def settle_height(self, ctx: PhaseContext, step: int) -> None:
         plan = self._plan(ctx)

@@ -20,8 +20,9 @@ the offset is the quintic less the support blend still to come::
 
     dz(t) = P(t) - (z_s(t) - z_new),   P: H1 from z_b(t0) - z_new - h to 0          (H2)
 
-(one monotone ramp of the body when it moves down at the touchdown; ``dz = 0`` once both
-have ended).
+(``P`` starts with the body's height and speed, at zero acceleration: the touchdown ends
+the lowering's acceleration, which carried into the return would throw the body up; one ramp
+of the body, ``dz = 0`` once both have ended).
 
 :meth:`HeightPlan.ramp` replaces it from the running state, so the height is C2 through
 every replan. Its duration for a change ``D`` is at least ``sqrt(c D / a_max)`` (``c = 10 /
@@ -41,12 +42,20 @@ from eventwalk.types import FloatArray
 
 QUINTIC_PEAK = 10.0 / math.sqrt(3.0)
 """Peak acceleration of the rest-to-rest quintic over ``[0, T]`` is ``QUINTIC_PEAK D / T^2``."""
+STOP_FACTOR = 4.0
+"""A quintic from speed ``v_0`` to rest over ``T`` (no net change) peaks at about ``3.5 v_0 / T``
+in acceleration; with this factor its peak stays below ``a_max``."""
 
 
-def ramp_duration(change: float, max_acc: float, min_time: float) -> float:
-    """The shortest duration >= ``min_time`` whose rest-to-rest quintic over ``change``
-    keeps ``|zdd| <= max_acc`` (H1)."""
-    return max(min_time, math.sqrt(QUINTIC_PEAK * abs(change) / max_acc))
+def ramp_duration(change: float, max_acc: float, min_time: float, speed: float = 0.0) -> float:
+    """The shortest duration >= ``min_time`` whose quintic over ``change``, starting at
+    ``speed``, keeps ``|zdd|`` about ``max_acc`` (H1): ``sqrt(c |D| / a_max)`` for the change,
+    ``STOP_FACTOR |v_0| / a_max`` to bring the speed to rest."""
+    return max(
+        min_time,
+        math.sqrt(QUINTIC_PEAK * abs(change) / max_acc),
+        STOP_FACTOR * abs(speed) / max_acc,
+    )
 
 
 Support = Callable[[Any], tuple[Any, Any, Any]]
@@ -114,10 +123,11 @@ class HeightPlan:
 
     def return_to(self, t: float, ground: float, duration: float) -> None:
         """Replace the plan from ``t`` on by H2: the body back at the nominal height above
-        ``ground`` after ``duration`` [s] (the support height blending there meanwhile)."""
-        z0, v0, a0 = self.evaluate(float(t))
-        zs, zsd, zsdd = self.support(float(t))
-        self._quintic(t, (z0 + zs - ground, v0 + zsd, a0 + zsdd), 0.0, duration)
+        ``ground`` after ``duration`` [s] (the support height blending there meanwhile),
+        continuous in height and speed."""
+        z0, v0, _ = self.evaluate(float(t))
+        zs, zsd, _ = self.support(float(t))
+        self._quintic(t, (z0 + zs - ground, v0 + zsd, 0.0), 0.0, duration)
         self.ground = ground
 
     def _quintic(
