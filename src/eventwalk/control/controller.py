@@ -63,6 +63,9 @@ REACH_MARGIN = math.radians(6.0)
 TOE_OFF_MAX = math.radians(40.0)
 """Largest toe-off pitch (inside the toe joint's software range)."""
 TOE_OFF_ITERATIONS = 4
+HEEL_LIFT = math.radians(8.0)
+"""impact+glide+height: the stance heel may lift this far in a glide (the legs' reach counts
+the ankle's range this much wider)."""
 COM_CORRECTION_GAIN = 0.5
 """Share of the whole-body CoM error corrected per cycle by the IK's body position."""
 _KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in SIDES}
@@ -169,7 +172,7 @@ class WalkingController:
             self.pattern.height_plan = HeightPlan(self.pattern.timeline.support_height)
         self.pattern.start()
         self.machine = PhaseMachine(cfg, self.pattern)
-        self.reach = LegReach(p) if cfg.height_enabled else None
+        self.reach = LegReach(p, heel_lift=HEEL_LIFT) if cfg.height_enabled else None
         """The legs' reach (impact+glide+height: the glide lowers the body by the margins)."""
         if self.reach is None:
             self.descent = SwingDescent(cfg.control, cfg.events, self.dt)
@@ -392,20 +395,29 @@ class WalkingController:
         )
         sw = cmd.swing
         if sw is not None and cmd.phase == PhaseName.SSP and not self._ankle_clear(res, sw):
-            res = self._toe_off(res, sw, x)
+            # impact+glide+height: after a deep drop the foot still up on the step is far
+            # behind the low body; its toe-off converges in more iterations
+            res = self._toe_off(res, sw, x, TOE_OFF_ITERATIONS if self.reach is None else 12)
+        elif self.reach is not None and sw is not None and cmd.lower_swing:
+            # impact+glide+height: the body sinks into the stance leg; when its ankle runs
+            # out of range the stance heel lifts (the glide's ZMP is on the toe already)
+            if not self._ankle_clear(res, sw.other):
+                res = self._toe_off(res, sw.other, x, 12)
         elif self.reach is not None and cmd.phase == PhaseName.DSP:
             # impact+glide+height: after a deep drop the body is low and far ahead of the
             # foot still up on the step; in the (shortened) DSP that trailing foot rolls
             # onto its toe too, rather than its ankle reaching the limit
             rear = Side.LEFT if cmd.foot_left[0] < cmd.foot_right[0] else Side.RIGHT
             if not self._ankle_clear(res, rear):
-                res = self._toe_off(res, rear, x)
+                res = self._toe_off(res, rear, x, 12)
         return res
 
     def _ankle_clear(self, res: ik.IKResult, swing: Side) -> bool:
         return float(res.q[_ANKLE_PITCH[swing]]) >= self._ankle_lo + TOE_OFF_MARGIN
 
-    def _toe_off(self, res: ik.IKResult, swing: Side, x: LegTargets) -> ik.IKResult:
+    def _toe_off(
+        self, res: ik.IKResult, swing: Side, x: LegTargets, iterations: int = TOE_OFF_ITERATIONS
+    ) -> ik.IKResult:
         """Lift the heel of a trailing swing foot about its toe joint (toe-off).
 
         A foot lifted far behind the body would need more ankle dorsiflexion than the joint
@@ -423,7 +435,7 @@ class WalkingController:
         toe_x = p.sole_length - p.heel_back - p.toe_length
         h = p.ankle_height
         theta = 0.0
-        for _ in range(TOE_OFF_ITERATIONS):
+        for _ in range(iterations):
             # the ankle's deficit adds to the pitch (the leg changes little between solves)
             theta = min(theta + lo - float(res.q[i]), TOE_OFF_MAX)
             # rotate the foot about the toe joint's axis point (toe_x, 0, -h)

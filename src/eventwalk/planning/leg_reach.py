@@ -71,12 +71,17 @@ def sagittal_joints(
     return hip, knee, -(hip + knee), reachable
 
 
-def _feasible(robot: RobotParams, dx: ArrayLike, dz: ArrayLike) -> BoolArray:
-    """Where R2's joints are inside their software ranges and R3 inside the knee's torque
-    limit (the whole robot's weight over the hip)."""
+def _feasible(
+    robot: RobotParams, dx: ArrayLike, dz: ArrayLike, heel_lift: float = 0.0
+) -> BoolArray:
+    """Where R2's joints are inside their software ranges (the ankle's ``heel_lift`` wider
+    in dorsiflexion: a heel lifted about the toe joint takes that much of it) and R3 inside
+    the knee's torque limit (the whole robot's weight over the hip)."""
     hip, knee, ankle, ok = sagittal_joints(robot, dx, dz)
     for name, q in (("l_hip_pitch", hip), ("l_knee", knee), ("l_ankle_pitch", ankle)):
         lo, hi = robot.software_range(name)
+        if name == "l_ankle_pitch":
+            lo -= heel_lift
         ok &= (q >= lo) & (q <= hi)
     torque = robot.total_mass * GRAVITY * robot.thigh_length * np.abs(np.sin(hip))
     ok &= torque <= robot.servo_knee.torque_limit
@@ -93,7 +98,7 @@ class LegReach:
             R3 within the knee servo's limit [m] (``nan`` where no pose is feasible).
     """
 
-    def __init__(self, robot: RobotParams) -> None:
+    def __init__(self, robot: RobotParams, heel_lift: float = 0.0) -> None:
         self.robot = robot
         knee_lo = max(robot.software_range("l_knee")[0], 0.0)
         l_max = hip_ankle_distance(robot, knee_lo + REACH_MARGIN)
@@ -102,7 +107,8 @@ class LegReach:
         self.highest: FloatArray = np.sqrt(np.maximum(l_max * l_max - dx * dx, 0.0))
         # the lowest feasible hip height per offset, on a 0.5 mm grid below the highest
         dz = np.arange(0.05, float(self.highest.max()) + _DZ_STEP, _DZ_STEP)
-        ok = _feasible(robot, dx[:, None], dz[None, :]) & (dz[None, :] <= self.highest[:, None])
+        ok = _feasible(robot, dx[:, None], dz[None, :], heel_lift)
+        ok &= dz[None, :] <= self.highest[:, None]
         first = np.argmax(ok, axis=1)
         lowest = np.where(ok.any(axis=1), dz[first], np.nan)
         self.lowest: FloatArray = lowest
