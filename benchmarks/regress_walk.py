@@ -82,6 +82,10 @@ def main() -> None:
     ref_res = json.loads(str(ref["results"]))
     ok = True
     for k, (d, log) in res.items():
+        if k not in ref_res:  # a mode added after the recording: nothing to compare
+            print(f"{k:28s} fell={d['fell']!s:5s} steps={d['steps_completed']}  "
+                  "not in the recording (new)")
+            continue
         bad: list[str] = []
         _diff(ref_res[k], d, k, args.tol, bad)
         old = ref[f"log:{k}"]

@@ -90,7 +90,7 @@ def build_parser() -> argparse.ArgumentParser:
     rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
     rep.add_argument("--out", type=Path, required=True, help="output folder (report.md)")
     rep.add_argument("--quick", action="store_true",
-                     help="0.5 cm increments up to 10 cm (a few minutes)")
+                     help="0.5 cm increments up to 20 cm (a few minutes)")
     rep.add_argument("--workers", type=int, default=None,
                      help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
     add_config_argument(rep)

@@ -34,8 +34,10 @@ from eventwalk.experiments.walk import PHASES, WalkLog  # noqa: E402
 from eventwalk.planning.footsteps import Footstep  # noqa: E402
 from eventwalk.robot.params import RobotParams  # noqa: E402
 
-MODE_COLORS = {"normal": "tab:red", "impact": "tab:blue", "impact+glide": "tab:green"}
-MODE_STYLES = {"normal": (2.2, "-"), "impact": (1.3, "--"), "impact+glide": (1.0, "-")}
+MODE_COLORS = {"normal": "tab:red", "impact": "tab:blue", "impact+glide": "tab:green",
+               "impact+glide+height": "tab:purple"}
+MODE_STYLES = {"normal": (2.2, "-"), "impact": (1.3, "--"), "impact+glide": (1.0, "-"),
+               "impact+glide+height": (1.0, ":")}
 """Line width and style per mode: identical curves (modes that behave alike) stay visible."""
 _SSP = PHASES.index("SSP")
 _GLIDE = PHASES.index("glide")

@@ -18,8 +18,11 @@ from eventwalk.experiments.sweep import SweepResult
 
 PAPER_TABLE1_CM: dict[str, float] = {"normal": 3.4, "impact": 7.7, "impact+glide": 8.7}
 """Paper, Table 1: the largest platform height each mode survives [cm]."""
-RATIOS = (("impact", "normal"), ("impact+glide", "impact"))
-"""The ratios of Table 1's heights reported: impact/normal, impact+glide/impact."""
+RATIOS = (
+    ("impact", "normal"), ("impact+glide", "impact"), ("impact+glide+height", "impact+glide")
+)
+"""The ratios of Table 1's heights reported: impact/normal, impact+glide/impact (the
+paper's) and impact+glide+height/impact+glide (beyond the paper, issue 10)."""
 
 
 def ratio(num: float | None, den: float | None) -> float | None:

@@ -67,12 +67,13 @@ from eventwalk.sim.terrain import DEFAULT_EDGE, DEFAULT_OBSTACLE_HEIGHT, DEFAULT
 
 QUICK_INCREMENT = 0.005
 """``--quick``: heights in steps of 0.5 cm."""
-QUICK_STOP = 0.10
-"""``--quick``: the sweeps stop at 10 cm (the paper's largest height is 8.7 cm)."""
+QUICK_STOP = 0.20
+"""``--quick``: the sweeps stop at 20 cm (the paper's largest height is 8.7 cm; the paper's
+modes fall long before, ``impact+glide+height`` goes further)."""
 FULL_INCREMENT = 0.001
 """The paper's protocol: steps of 0.1 cm."""
-FULL_STOP = 0.15
-"""The full protocol's sweeps stop at 15 cm."""
+FULL_STOP = 0.20
+"""The full protocol's sweeps stop at 20 cm (issue 10's goal for ``impact+glide+height``)."""
 FIG9_HEIGHTS = (0.03, 0.07)
 FIG8_HEIGHT = 0.03
 VIDEO_MODE = "impact+glide"
@@ -220,7 +221,7 @@ class ReproduceSettings:
     increment: float | None = None
     """Sweep increment [m] (``None``: 0.5 cm with ``quick``, else 0.1 cm)."""
     stop: float | None = None
-    """Sweep stop [m] (``None``: 10 cm with ``quick``, else 15 cm)."""
+    """Sweep stop [m] (``None``: :data:`QUICK_STOP` with ``quick``, else :data:`FULL_STOP`)."""
     fig9_heights: tuple[float, ...] = FIG9_HEIGHTS
     fig8_height: float = FIG8_HEIGHT
     obstacle_height: float = OBSTACLE_PLATFORM_HEIGHT
