@@ -1,0 +1,185 @@
+"""The walking controller on scripted sensor streams (no simulator).
+
+The stream is the robot standing still in its initial pose, upright, with the load on the
+feet that the plan expects: both feet in double support, the stance foot alone in single
+support. A test then changes one thing (a tilted IMU, a swing foot that touches early or
+late) and checks what the controller's stages make of it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from eventwalk.config import GaitConfig, RunConfig
+from eventwalk.control.controller import Telemetry, WalkingController
+from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
+from eventwalk.planning.timeline import Segment
+from eventwalk.records import CommandRecord, SensorRecord, Wrench
+from eventwalk.types import GRAVITY, PhaseName, Side
+
+GAIT = dataclasses.replace(GaitConfig(), n_steps=2, stand_time=0.5)
+DT = 0.001
+
+
+def controller(mode: str = "impact+glide") -> WalkingController:
+    return WalkingController(RunConfig(mode=mode, gait=GAIT))
+
+
+def record(
+    t: float,
+    q: np.ndarray,
+    load: dict[Side, float],
+    imu_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0),
+) -> SensorRecord:
+    """The sensors of the robot at rest: ``load`` [N] on each foot, its CoP under the
+    sensor (no torque), the sole switches pressed when loaded."""
+
+    def ft(side: Side) -> Wrench:
+        return Wrench(np.array([0.0, 0.0, load[side]]), np.zeros(3))
+
+    def sole(side: Side) -> np.ndarray:
+        return np.full(2, 0.5 * load[side])
+
+    return SensorRecord(
+        t, q.copy(), np.zeros(24), matrix_to_quat(rpy_to_matrix(*imu_rpy)), np.zeros(3),
+        np.array([0.0, 0.0, GRAVITY]), ft(Side.LEFT), ft(Side.RIGHT), sole(Side.LEFT),
+        sole(Side.RIGHT),
+    )  # fmt: skip
+
+
+def planned_load(seg: Segment, weight: float) -> dict[Side, float]:
+    """The load the plan expects: both feet in a DSP, the stance foot in an SSP."""
+    if seg.kind == "DSP":
+        return {Side.LEFT: 0.5 * weight, Side.RIGHT: 0.5 * weight}
+    stance = Side(seg.stance)
+    return {stance: weight, stance.other: 0.0}
+
+
+def run(
+    ctl: WalkingController, t_end: float, load_at=None, imu_rpy=(0.0, 0.0, 0.0)
+) -> tuple[list[CommandRecord], list[Telemetry]]:
+    """Feed the scripted stream until ``t_end``; ``load_at(t, seg)`` overrides the loads."""
+    weight = ctl.stabilizer.weight
+    _, _, q0 = ctl.initial_pose()
+    tl = ctl.pattern.timeline
+    cmds, tels = [], []
+    for i in range(int(round(t_end / DT))):
+        t = i * DT
+        seg = tl.segment_at(t)
+        load = planned_load(seg, weight) if load_at is None else load_at(t, seg)
+        cmds.append(ctl.step(record(t, q0, load, imu_rpy)))
+        assert ctl.telemetry is not None
+        tels.append(ctl.telemetry)
+    return cmds, tels
+
+
+def first_ssp(ctl: WalkingController) -> tuple[int, Side, float, float]:
+    """The first SSP's step, swing foot and planned window (before events move it)."""
+    seg = next(s for s in ctl.pattern.timeline.segments if s.kind == "SSP")
+    assert seg.swing is not None
+    return seg.step, seg.swing, seg.t0, seg.t1
+
+
+def test_standing_stream_gives_finite_commands_near_the_initial_pose() -> None:
+    ctl = controller()
+    _, _, q0 = ctl.initial_pose()
+    cmds, tels = run(ctl, 0.3)
+    assert all(np.isfinite(c.q_des).all() and np.isfinite(c.qd_des).all() for c in cmds)
+    assert cmds[0].qd_des is not None and not cmds[0].qd_des.any()  # no feedforward yet
+    assert np.abs(cmds[-1].q_des - q0).max() < 0.05  # the initial DSP moves little
+    tel = tels[-1]
+    assert tel.phase == PhaseName.DSP and tel.contact_left and tel.contact_right
+    assert not ctl.joint_limit
+    # measured: both feet carry their half, the CoPs under the sensors, the ZMP between
+    w = ctl.stabilizer.weight
+    assert tel.fz_left > 0.5 * w and tel.fz_right > 0.5 * w  # the foot weight added back
+    assert tel.zmp[1] == pytest.approx(0.5 * (tel.cop_left[1] + tel.cop_right[1]), abs=1e-9)
+    assert tel.cop_left[1] > 0.0 > tel.cop_right[1]
+    # the commanded ground points are the plan's plus the stabilizer's small offsets
+    assert abs(tel.foot_ref_left[2]) < 0.01 and abs(tel.foot_ref_right[2]) < 0.01
+    # the kinematics from the supporting feet puts the feet on the ground
+    assert tel.foot_left[2] == pytest.approx(0.0, abs=1e-6)
+
+
+def test_same_stream_same_commands() -> None:
+    a, _ = run(controller(), 0.2)
+    b, _ = run(controller(), 0.2)
+    for x, y in zip(a, b, strict=True):
+        np.testing.assert_array_equal(x.q_des, y.q_des)
+        np.testing.assert_array_equal(x.qd_des, y.qd_des)
+
+
+def test_a_forward_tilt_is_seen_and_answered() -> None:
+    level, _ = run(controller(), 0.1)
+    tilted, tels = run(controller(), 0.1, imu_rpy=(0.0, math.radians(2.0), 0.0))
+    assert tels[-1].pitch_deg == pytest.approx(2.0, abs=1e-9)
+    assert tels[-1].roll_deg == pytest.approx(0.0, abs=1e-9)
+    # the inclination control changes the foot poses: the ankle joints differ
+    assert np.abs(tilted[-1].q_des - level[-1].q_des).max() > 1e-4
+
+
+def test_a_foot_without_load_loses_contact_after_the_debounce() -> None:
+    ctl = controller()
+    debounce = ctl.cfg.events.contact_debounce
+    w = ctl.stabilizer.weight
+
+    def load_at(t: float, seg: Segment) -> dict[Side, float]:
+        return {Side.LEFT: w, Side.RIGHT: 0.0 if t >= 0.1 else 0.5 * w}
+
+    _, tels = run(ctl, 0.1 + (debounce + 1) * DT, load_at)
+    i = int(round(0.1 / DT))
+    assert tels[i - 1].contact_right
+    assert tels[i + debounce - 2].contact_right  # not yet: debounced
+    assert not tels[-1].contact_right and tels[-1].contact_left
+
+
+@pytest.mark.parametrize("mode", ["normal", "impact+glide"])
+def test_a_late_touchdown_starts_the_glide_only_with_the_glide_mode(mode: str) -> None:
+    ctl = controller(mode)
+    step, swing, t0, t1 = first_ssp(ctl)
+    late = 0.05  # the swing foot finds the ground 50 ms after the planned touchdown
+    w = ctl.stabilizer.weight
+
+    def load_at(t: float, seg: Segment) -> dict[Side, float]:
+        if t < t0:
+            return planned_load(seg, w)
+        if t < t1 + late:
+            return {swing: 0.0, swing.other: w}
+        return {Side.LEFT: 0.5 * w, Side.RIGHT: 0.5 * w}
+
+    _, tels = run(ctl, t1 + late + 0.05, load_at)
+    phases = {tel.phase for tel in tels if t1 + 0.01 < tel.t < t1 + late}
+    if mode == "impact+glide":
+        assert phases == {PhaseName.GLIDE}
+        (event,) = [e for e in ctl.events if e.step == step]
+        assert event.kind == "late" and event.glide_s == pytest.approx(late, abs=0.01)
+        # the glide lowers the swing foot below the plan by the force control
+        gliding = [tel for tel in tels if tel.phase == PhaseName.GLIDE]
+        ref = (lambda tel: tel.foot_ref_left) if swing is Side.LEFT else (
+            lambda tel: tel.foot_ref_right
+        )
+        assert ref(gliding[-1])[2] < ref(gliding[0])[2]
+    else:
+        assert PhaseName.GLIDE not in phases
+    assert tels[-1].phase == PhaseName.DSP
+
+
+def test_an_early_touchdown_starts_the_impact_phase() -> None:
+    ctl = controller("impact")
+    step, swing, t0, t1 = first_ssp(ctl)
+    w = ctl.stabilizer.weight
+    t_touch = t0 + 0.6 * (t1 - t0)  # after the lift-off share
+
+    def load_at(t: float, seg: Segment) -> dict[Side, float]:
+        if t < t0:
+            return planned_load(seg, w)
+        return {swing: 200.0 if t >= t_touch else 0.0, swing.other: w}
+
+    _, tels = run(ctl, t1 - 0.01, load_at)
+    assert {tel.phase for tel in tels if tel.t > t_touch + 0.01} == {PhaseName.IMPACT}
+    (event,) = [e for e in ctl.events if e.step == step]
+    assert event.kind == "early"
