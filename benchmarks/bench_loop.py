@@ -43,7 +43,10 @@ def _one_core() -> None:
 def measure(steps: int, replans: bool) -> dict[str, float]:
     """One closed-loop walk of the default gait on flat ground (the API both trees share)."""
     from eventwalk.config import GaitConfig, RunConfig
-    from eventwalk.control.controller import WalkingController
+    try:
+        from eventwalk.walking.controller import WalkingController
+    except ImportError:  # a tree before the walking/ package
+        from eventwalk.control.controller import WalkingController  # type: ignore[no-redef]
     from eventwalk.sim.simulator import Simulator
     from eventwalk.sim.terrain import flat
 

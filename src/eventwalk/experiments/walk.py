@@ -22,10 +22,10 @@ from typing import Any
 import numpy as np
 
 from eventwalk.config import RunConfig
-from eventwalk.control.controller import WalkingController
 from eventwalk.records import FloatArray
 from eventwalk.sim.simulator import Simulator
 from eventwalk.sim.terrain import Terrain
+from eventwalk.walking.controller import WalkingController
 
 PHASES = ("DSP", "SSP", "impact", "glide")
 LOG_COLUMNS = (

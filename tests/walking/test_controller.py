@@ -15,11 +15,12 @@ import numpy as np
 import pytest
 
 from eventwalk.config import GaitConfig, RunConfig
-from eventwalk.control.controller import Telemetry, WalkingController
 from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
 from eventwalk.planning.timeline import Segment
 from eventwalk.records import CommandRecord, SensorRecord, Wrench
 from eventwalk.types import GRAVITY, PhaseName, Side
+from eventwalk.walking.controller import WalkingController
+from eventwalk.walking.telemetry import Telemetry
 
 GAIT = dataclasses.replace(GaitConfig(), n_steps=2, stand_time=0.5)
 DT = 0.001

@@ -34,11 +34,12 @@ from eventwalk.config import RunConfig
 from eventwalk.control import ik
 from eventwalk.control.contact import Contact, ContactDetector
 from eventwalk.control.estimation import Estimate, StateEstimator
-from eventwalk.control.kinematics import Rows9, rpy_to_matrix, rpy_to_rows
+from eventwalk.control.kinematics import Rows9, rpy_to_rows
 from eventwalk.control.lumping import lump_three_mass
 from eventwalk.control.stabilizer import FootOffsets, FootTask, Inclination, Stabilizer
 from eventwalk.control.swing_descent import SwingDescent
 from eventwalk.control.swing_height import SwingHeightFeedback
+from eventwalk.control.toe_off import ToeOff
 from eventwalk.phases.base import Command, PhaseFeedback, StepEvent
 from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
@@ -47,63 +48,18 @@ from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.records import CommandRecord, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
 from eventwalk.types import SIDES, FloatArray, PhaseName, Side
+from eventwalk.walking.telemetry import Telemetry
 
 Vec3 = tuple[float, float, float]
 XY = tuple[float, float]
 _EYE = np.eye(3)
 _EYE9: Rows9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 _QUAT_ID = (1.0, 0.0, 0.0, 0.0)
-TOE_OFF_MARGIN = math.radians(3.0)
-"""Toe-off keeps a trailing swing foot's ankle pitch this far inside its software range."""
 REACH_MARGIN = math.radians(6.0)
 """A gliding swing foot is not lowered further once its knee is this close to straight."""
-TOE_OFF_MAX = math.radians(40.0)
-"""Largest toe-off pitch (inside the toe joint's software range)."""
-TOE_OFF_ITERATIONS = 4
 COM_CORRECTION_GAIN = 0.5
 """Share of the whole-body CoM error corrected per cycle by the IK's body position."""
 _KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in SIDES}
-_ANKLE_PITCH = {s: JOINT_NAMES.index(f"{s}_ankle_pitch") for s in SIDES}
-
-
-class Telemetry(NamedTuple):
-    """What the controller logs each cycle (world frame, SI units; points are tuples).
-
-    Attributes:
-        t, phase, step: the cycle's time, phase and step.
-        zmp_ref, zmp: the commanded ZMP and the one measured by the F/T sensors (x, y).
-        cog_ref, cog: the three-mass model's CoM of the command and the estimated CoM.
-        pitch_deg, roll_deg: the upper body's inclination (IMU).
-        contact_left, contact_right: the debounced contact.
-        fz_left, fz_right: the feet's measured normal forces [N].
-        joint_limit: the IK clipped a joint this cycle.
-        cop_left, cop_right: each foot's measured centre of pressure (x, y; NaN unloaded).
-        foot_ref_left, foot_ref_right: the commanded ground points under the ankles, the
-            stabilizer's vertical offsets included (x, y, z).
-        foot_left, foot_right: the ground points under the ankles by the kinematics from
-            the supporting foot (x, y, z).
-    """
-
-    t: float
-    phase: PhaseName
-    step: int
-    zmp_ref: XY
-    zmp: XY
-    cog_ref: Vec3
-    cog: Vec3
-    pitch_deg: float
-    roll_deg: float
-    contact_left: bool
-    contact_right: bool
-    fz_left: float
-    fz_right: float
-    joint_limit: bool
-    cop_left: XY
-    cop_right: XY
-    foot_ref_left: Vec3
-    foot_ref_right: Vec3
-    foot_left: Vec3
-    foot_right: Vec3
 
 
 class SwingLowering(NamedTuple):
@@ -173,7 +129,7 @@ class WalkingController:
             cfg.control, float(self.estimator.model.body_mass.sum()), self.dt,
             swing_yield=cfg.impact_enabled,
         )  # fmt: skip
-        self._ankle_lo = p.software_range("r_ankle_pitch")[0]
+        self._toe_off = ToeOff(p)
         self._knee_lo = p.software_range("l_knee")[0]
         # the state carried from one cycle to the next (assigned in ``step`` only)
         self.com_correction: Vec3 = (0.0, 0.0, 0.0)
@@ -370,49 +326,15 @@ class WalkingController:
 
     def _solve_legs(self, cmd: Command, x: LegTargets) -> ik.IKResult:
         """The leg IK of the targets, with toe-off of a swing foot whose ankle would near its
-        limit (:meth:`_toe_off`)."""
+        limit (:class:`~eventwalk.control.toe_off.ToeOff`)."""
         res = ik.solve(
             self.robot, x.body, _EYE9, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
         )
         sw = cmd.swing
-        if sw is not None and cmd.phase == PhaseName.SSP and not self._ankle_clear(res, sw):
-            res = self._toe_off(res, sw, x)
-        return res
-
-    def _ankle_clear(self, res: ik.IKResult, swing: Side) -> bool:
-        return float(res.q[_ANKLE_PITCH[swing]]) >= self._ankle_lo + TOE_OFF_MARGIN
-
-    def _toe_off(self, res: ik.IKResult, swing: Side, x: LegTargets) -> ik.IKResult:
-        """Lift the heel of a trailing swing foot about its toe joint (toe-off).
-
-        A foot lifted far behind the body would need more ankle dorsiflexion than the joint
-        has. Before that, the foot pitches toes-down by ``theta`` about the toe joint's axis
-        on the sole, the toe segment staying level where the plan has it (toe joint
-        ``-theta``), so the ankle's angle stays ``TOE_OFF_MARGIN`` inside its range; as the
-        foot swings forward ``theta`` returns to zero. Continuous in ``theta``.
-        """
-        p = self.robot
-        i = _ANKLE_PITCH[swing]
-        lo = self._ankle_lo + TOE_OFF_MARGIN
-        body = np.array(x.body)
-        al, ar = np.array(x.ankle_left), np.array(x.ankle_right)
-        rl, rr = np.array(x.rot_left).reshape(3, 3), np.array(x.rot_right).reshape(3, 3)
-        toe_x = p.sole_length - p.heel_back - p.toe_length
-        h = p.ankle_height
-        theta = 0.0
-        for _ in range(TOE_OFF_ITERATIONS):
-            # the ankle's deficit adds to the pitch (the leg changes little between solves)
-            theta = min(theta + lo - float(res.q[i]), TOE_OFF_MAX)
-            # rotate the foot about the toe joint's axis point (toe_x, 0, -h)
-            c, s_ = math.cos(theta), math.sin(theta)
-            shift = np.array([toe_x * (1.0 - c) + h * s_, 0.0, toe_x * s_ + h * (c - 1.0)])
-            pitch = rpy_to_matrix(0.0, theta, 0.0)
-            if swing is Side.LEFT:
-                res = ik.solve(p, body, _EYE, al + shift, rl @ pitch, ar, rr, toe_left=-theta)
-            else:
-                res = ik.solve(p, body, _EYE, al, rl, ar + shift, rr @ pitch, toe_right=-theta)
-            if float(res.q[i]) >= lo - 1e-9 or theta >= TOE_OFF_MAX:
-                break
+        if sw is not None and cmd.phase == PhaseName.SSP and self._toe_off.needed(res, sw):
+            res = self._toe_off.solve(
+                res, sw, x.body, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
+            )
         return res
 
     def _match_com(self, cmd: Command, body: Vec3, q: FloatArray) -> ComMatch:
