@@ -31,7 +31,9 @@ class Side(StrEnum):
         return 1.0 if self is Side.LEFT else -1.0
 
 
-SIDES = (Side.LEFT, Side.RIGHT)
+LEFT, RIGHT = Side.LEFT, Side.RIGHT
+"""The feet as module constants (an enum member's attribute lookup costs a 1 kHz loop)."""
+SIDES = (LEFT, RIGHT)
 """Both feet, left first (the order of every left/right pair)."""
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from eventwalk.config import EventConfig
 from eventwalk.records import SensorRecord
-from eventwalk.types import FloatArray, Side
+from eventwalk.types import LEFT, RIGHT, FloatArray, Side
 
 
 class Contact(NamedTuple):
@@ -67,8 +67,8 @@ class ContactDetector:
         left = self.left.update(float(s.ft_left.force[2]), hl, tl)
         right = self.right.update(float(s.ft_right.force[2]), hr, tr)
         return Contact(
-            {Side.LEFT: left, Side.RIGHT: right},
-            {Side.LEFT: self.left.touching, Side.RIGHT: self.right.touching},
+            {LEFT: left, RIGHT: right},
+            {LEFT: self.left.touching, RIGHT: self.right.touching},
         )
 
 

@@ -36,7 +36,7 @@ from eventwalk.control.ik import forward_feet
 from eventwalk.control.kinematics import Rows9, quat_to_rows
 from eventwalk.records import SensorRecord, Wrench
 from eventwalk.robot.params import N_JOINTS, RobotParams
-from eventwalk.types import GRAVITY, SIDES, Side
+from eventwalk.types import GRAVITY, LEFT, RIGHT, SIDES, Side
 
 Stance = Side | Literal["both"]
 """The feet taken as fixed: a :class:`~eventwalk.types.Side` or ``"both"``."""
@@ -226,7 +226,7 @@ class Estimate(NamedTuple):
     stance: str
 
     def ankle(self, side: Side) -> Vec3:
-        return self.ankle_left if side is Side.LEFT else self.ankle_right
+        return self.ankle_left if side is LEFT else self.ankle_right
 
 
 class _Subtree(NamedTuple):
@@ -347,15 +347,15 @@ class StateEstimator:
         if q.shape != (N_JOINTS,):
             raise ValueError(f"sensors.q has shape {q.shape}, expected ({N_JOINTS},)")
         al, rl, ar, rr = forward_feet(p, q, (0.0, 0.0, 0.0), rot)  # base at the origin
-        if stance == Side.LEFT:
-            x, y, z = _vec3(stance_anchor[Side.LEFT])
+        if stance == LEFT:
+            x, y, z = _vec3(stance_anchor[LEFT])
             base = (x - al[0], y - al[1], z - al[2])
-        elif stance == Side.RIGHT:
-            x, y, z = _vec3(stance_anchor[Side.RIGHT])
+        elif stance == RIGHT:
+            x, y, z = _vec3(stance_anchor[RIGHT])
             base = (x - ar[0], y - ar[1], z - ar[2])
         elif stance == "both":
-            x, y, zl = _vec3(stance_anchor[Side.LEFT])
-            x2, y2, zr = _vec3(stance_anchor[Side.RIGHT])
+            x, y, zl = _vec3(stance_anchor[LEFT])
+            x2, y2, zr = _vec3(stance_anchor[RIGHT])
             base = (
                 0.5 * (x - al[0] + x2 - ar[0]),
                 0.5 * (y - al[1] + y2 - ar[1]),
@@ -377,10 +377,10 @@ class StateEstimator:
         if self.compensate:
             xi = self._xipos[self._rows_below].tolist()
             w_l = compensate_foot_weight(
-                w_l, ft_l, self._subtree_com(Side.LEFT, xi), self._below[Side.LEFT].weight
+                w_l, ft_l, self._subtree_com(LEFT, xi), self._below[LEFT].weight
             )
             w_r = compensate_foot_weight(
-                w_r, ft_r, self._subtree_com(Side.RIGHT, xi), self._below[Side.RIGHT].weight
+                w_r, ft_r, self._subtree_com(RIGHT, xi), self._below[RIGHT].weight
             )
         zmp, cop_l, cop_r, fz = _zmp(ft_l, w_l, ft_r, w_r, gz, self.min_force)
         r20, r21, r22 = rot[6], rot[7], rot[8]

@@ -38,7 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, N_JOINTS, RobotParams
-from eventwalk.types import SIDES, FloatArray, Side
+from eventwalk.types import LEFT, RIGHT, SIDES, FloatArray
 
 Mat = tuple[float, float, float, float, float, float, float, float, float]
 """A rotation matrix as 9 floats, row-major."""
@@ -65,7 +65,7 @@ RELAXED_ARM_POSE: dict[str, float] = {
 """Arms hanging slightly out and bent (inside the software ranges) [rad]."""
 
 _IL, _IR = JOINT_NAMES.index("l_hip_yaw"), JOINT_NAMES.index("r_hip_yaw")
-_I_HIP_YAW = {Side.LEFT: _IL, Side.RIGHT: _IR}
+_I_HIP_YAW = {LEFT: _IL, RIGHT: _IR}
 _ITL, _ITR = JOINT_NAMES.index("l_toe"), JOINT_NAMES.index("r_toe")
 _LEG_JOINT_IDX = (*range(_IL, _IL + 7), *range(_IR, _IR + 7))
 """Both legs' joints (hip yaw .. toe), for the range test."""
@@ -438,7 +438,7 @@ def leg_frames(
     ql = _q_list(q)
     rp, hip_l, hip_r = _pelvis(g, _vec(body_pos), _mat(body_rot), ql[0], ql[1])
     out = []
-    for side, hip in ((Side.LEFT, hip_l), (Side.RIGHT, hip_r)):
+    for side, hip in ((LEFT, hip_l), (RIGHT, hip_r)):
         rt, knee, rs, ankle, rf = _leg_fk(g, ql, _I_HIP_YAW[side], rp, hip)
         out.append(
             LegFrames(

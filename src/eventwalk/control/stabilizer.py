@@ -57,7 +57,7 @@ import math
 from typing import NamedTuple
 
 from eventwalk.config import ControlConfig
-from eventwalk.types import GRAVITY, SIDES, Side
+from eventwalk.types import GRAVITY, LEFT, RIGHT, SIDES, Side
 
 XY = tuple[float, float]
 """A horizontal point or moment ``(x, y)``."""
@@ -112,7 +112,7 @@ class FootOffsets(NamedTuple):
     right: FootOffset
 
     def of(self, side: Side) -> FootOffset:
-        return self.left if side is Side.LEFT else self.right
+        return self.left if side is LEFT else self.right
 
 
 def inclination_moment(inc: Inclination, cfg: ControlConfig) -> XY:
@@ -182,7 +182,7 @@ class Stabilizer:
 
     def update(self, inc: Inclination, left: FootTask, right: FootTask) -> FootOffsets:
         """One control cycle: the three steps of the module docstring."""
-        feet = {Side.LEFT: left, Side.RIGHT: right}
+        feet = {LEFT: left, RIGHT: right}
         d_moment = inclination_moment(inc, self.cfg)
         for side, foot in feet.items():
             self.rot[side] = self._admittance(self.rot[side], foot, d_moment)
@@ -191,8 +191,8 @@ class Stabilizer:
         for side, foot in feet.items():
             self.dz_swing[side] = self._swing_lift(self.dz_swing[side], foot, both)
         return FootOffsets(
-            FootOffset(*self.rot[Side.LEFT], -0.5 * self.dz + self.dz_swing[Side.LEFT]),
-            FootOffset(*self.rot[Side.RIGHT], 0.5 * self.dz + self.dz_swing[Side.RIGHT]),
+            FootOffset(*self.rot[LEFT], -0.5 * self.dz + self.dz_swing[LEFT]),
+            FootOffset(*self.rot[RIGHT], 0.5 * self.dz + self.dz_swing[RIGHT]),
         )
 
     def _admittance(self, rot: XY, foot: FootTask, d_moment: XY) -> XY:
@@ -233,10 +233,10 @@ class Stabilizer:
             # touchdown: a foot taking the load (its share rising) that has not found the
             # ground yet is lowered at least at touchdown_speed; the law above starts slowly
             # because the desired load ramps up from zero (+dz lowers the left foot)
-            for side, foot in ((Side.LEFT, left), (Side.RIGHT, right)):
+            for side, foot in ((LEFT, left), (RIGHT, right)):
                 if foot.share > self.last_share[side] and foot.fz < cfg.touchdown_force:
                     dz += side.sign * cfg.touchdown_speed * dt
-        self.last_share = {Side.LEFT: left.share, Side.RIGHT: right.share}
+        self.last_share = {LEFT: left.share, RIGHT: right.share}
         return float(min(max(dz, -cfg.max_foot_dz), cfg.max_foot_dz))
 
     def _swing_lift(self, z: float, foot: FootTask, both: bool) -> float:

@@ -29,7 +29,7 @@ stance foot, as without it.
 from __future__ import annotations
 
 from eventwalk.config import ControlConfig
-from eventwalk.types import SIDES, FloatArray, Side
+from eventwalk.types import LEFT, RIGHT, SIDES, FloatArray, Side
 
 Vec = FloatArray | tuple[float, float, float]
 
@@ -66,7 +66,7 @@ class SwingHeightFeedback:
             if side != swing:
                 dz[side] -= dz[side] * self.release
         if swing is not None and self.gain > 0.0 and not touching:
-            i_sw, i_st = (0, 1) if swing is Side.LEFT else (1, 0)
+            i_sw, i_st = (0, 1) if swing is LEFT else (1, 0)
             e = (
                 (float(measured[i_sw][2]) - float(measured[i_st][2]))
                 - (float(planned[i_sw][2]) - float(planned[i_st][2]))
@@ -74,4 +74,4 @@ class SwingHeightFeedback:
             )
             u = dz[swing] - self.gain * e * self.dt
             dz[swing] = min(max(u, -self.limit), self.limit)
-        return dz[Side.LEFT], dz[Side.RIGHT]
+        return dz[LEFT], dz[RIGHT]

@@ -22,7 +22,7 @@ import numpy as np
 from eventwalk.control import ik
 from eventwalk.control.kinematics import Rows9, rpy_to_matrix
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
-from eventwalk.types import SIDES, Side
+from eventwalk.types import LEFT, SIDES, Side
 
 TOE_OFF_MARGIN = math.radians(3.0)
 """Toe-off keeps a trailing swing foot's ankle pitch this far inside its software range."""
@@ -66,7 +66,7 @@ class ToeOff:
             c, s_ = math.cos(theta), math.sin(theta)
             shift = np.array([toe_x * (1.0 - c) + h * s_, 0.0, toe_x * s_ + h * (c - 1.0)])
             pitch = rpy_to_matrix(0.0, theta, 0.0)
-            if swing is Side.LEFT:
+            if swing is LEFT:
                 res = ik.solve(p, body_a, _EYE, al + shift, rl @ pitch, ar, rr, toe_left=-theta)
             else:
                 res = ik.solve(p, body_a, _EYE, al, rl, ar + shift, rr @ pitch, toe_right=-theta)

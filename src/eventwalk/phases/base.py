@@ -28,7 +28,7 @@ from typing import Any, ClassVar, NamedTuple
 
 from eventwalk.config import RunConfig
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
-from eventwalk.types import SIDES, FloatArray, PhaseName, Side
+from eventwalk.types import LEFT, SIDES, FloatArray, PhaseName, Side
 
 Vec3 = tuple[float, float, float]
 
@@ -61,10 +61,10 @@ class Command(NamedTuple):
 
     def foot(self, side: Side) -> FloatArray:
         """The commanded ground point of foot ``side``."""
-        return self.foot_left if side is Side.LEFT else self.foot_right
+        return self.foot_left if side is LEFT else self.foot_right
 
     def force_controlled(self, side: Side) -> bool:
-        return self.force_left if side is Side.LEFT else self.force_right
+        return self.force_left if side is LEFT else self.force_right
 
 
 @dataclass(slots=True)

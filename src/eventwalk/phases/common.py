@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from eventwalk.phases.base import Command
 from eventwalk.planning.pattern import PatternSample
-from eventwalk.types import PhaseName, Side
+from eventwalk.types import LEFT, RIGHT, PhaseName, Side
 
 
 def command_from_sample(
@@ -27,7 +27,7 @@ def command_from_sample(
         sample.foot_pos_left,
         sample.foot_pos_right,
         sample.load_left,
-        support in ("both", Side.LEFT) if force_left is None else force_left,
-        support in ("both", Side.RIGHT) if force_right is None else force_right,
+        support in ("both", LEFT) if force_left is None else force_left,
+        support in ("both", RIGHT) if force_right is None else force_right,
         None if support == "both" else Side(support).other,
     )

@@ -40,7 +40,7 @@ from eventwalk.planning.orbital_energy import (
     replan_next_foothold,
 )
 from eventwalk.planning.pattern import PatternSample
-from eventwalk.types import FloatArray, PhaseName, Side
+from eventwalk.types import LEFT, FloatArray, PhaseName, Side
 
 
 @dataclass
@@ -91,7 +91,7 @@ class Glide(Phase):
         # eq. (4): the ZMP keeps the SSP's velocity until the stance foot's front edge
         t_ssp = max(seg.ramp_t1 - seg.t0, dt)
         h_g = float(seg.dzmp[0]) / t_ssp
-        stance_pos = seg.left if cur.stance is Side.LEFT else seg.right
+        stance_pos = seg.left if cur.stance is LEFT else seg.right
         p = cfg.robot
         x_b = float(stance_pos[0]) + (p.sole_length - p.heel_back) - cfg.events.safety_margin
         zmp_end = np.asarray(seg.zmp0 + seg.dzmp, dtype=np.float64)
@@ -160,9 +160,9 @@ class Glide(Phase):
         st.foot[2] = float(sample.foot(st.swing)[0][2])  # held vertically
         # the load shifts towards the swing foot as in a DSP: the force control lowers it
         share_swing = min(st.glide_s / max(cfg.gait.t_dsp, dt), 1.0)
-        load_left = share_swing if st.swing is Side.LEFT else 1.0 - share_swing
+        load_left = share_swing if st.swing is LEFT else 1.0 - share_swing
         stance_foot = sample.foot(st.stance)[0]
-        left, right = (st.foot, stance_foot) if st.swing is Side.LEFT else (stance_foot, st.foot)
+        left, right = (st.foot, stance_foot) if st.swing is LEFT else (stance_foot, st.foot)
         return Command(
             phase=PhaseName.GLIDE,
             step=st.step,

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eventwalk.config import GaitConfig
-from eventwalk.types import FloatArray, Side
+from eventwalk.types import LEFT, RIGHT, FloatArray, Side
 
 
 def other_side(side: Side | str) -> Side:
@@ -89,12 +89,12 @@ def plan_straight(gait: GaitConfig, left0: ArrayLike, right0: ArrayLike) -> list
     cy = 0.5 * (lf[1] + rf[1])
     z0 = 0.5 * (lf[2] + rf[2])
     half_w = 0.5 * gait.step_width
-    lateral = {Side.LEFT: cy + half_w, Side.RIGHT: cy - half_w}
+    lateral = {LEFT: cy + half_w, RIGHT: cy - half_w}
     length = gait.step_length
 
     steps: list[Footstep] = []
     x = cx + 0.5 * length
-    side = Side.RIGHT
+    side = RIGHT
     steps.append(Footstep(0, side, np.array([x, lateral[side], z0])))
     for k in range(1, gait.n_steps + 1):
         side = other_side(side)

@@ -14,9 +14,9 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from eventwalk.types import FloatArray, Side
+from eventwalk.types import LEFT, RIGHT, FloatArray
 
-_SHARE = {Side.LEFT: 1.0, Side.RIGHT: 0.0, "both": 0.5}
+_SHARE = {LEFT: 1.0, RIGHT: 0.0, "both": 0.5}
 
 
 def support_share_left(support: str) -> float:

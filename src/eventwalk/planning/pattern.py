@@ -57,7 +57,7 @@ from eventwalk.planning.three_mass import (
 )
 from eventwalk.planning.timeline import References, Segment, Timeline
 from eventwalk.planning.zmp import PiecewiseLinear
-from eventwalk.types import FloatArray, Side
+from eventwalk.types import LEFT, FloatArray, Side
 
 _ZERO3 = np.zeros(3)
 _ZERO3.setflags(write=False)
@@ -107,7 +107,7 @@ class PatternSample(NamedTuple):
 
     def foot(self, side: str) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Position, velocity, acceleration of foot ``side`` ('l' or 'r')."""
-        if Side(side) is Side.LEFT:
+        if Side(side) is LEFT:
             return self.foot_pos_left, self.foot_vel_left, self.foot_acc_left
         return self.foot_pos_right, self.foot_vel_right, self.foot_acc_right
 
@@ -335,7 +335,7 @@ class PatternGenerator:
         lp, lv, la = seg.left, _ZERO3, _ZERO3
         rp, rv, ra = seg.right, _ZERO3, _ZERO3
         if seg.kind == "SSP":
-            if seg.swing is Side.LEFT:
+            if seg.swing is LEFT:
                 lp, lv, la = seg.swing_at(t)
             else:
                 rp, rv, ra = seg.swing_at(t)

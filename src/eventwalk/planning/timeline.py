@@ -49,7 +49,7 @@ from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps, ot
 from eventwalk.planning.load import support_share_left
 from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory, swing_trajectory
 from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
-from eventwalk.types import FloatArray, Side
+from eventwalk.types import LEFT, RIGHT, FloatArray, Side
 
 _ZERO2 = np.zeros(2)
 _ZERO2.setflags(write=False)
@@ -247,13 +247,13 @@ class Timeline:
         g = self.gait
         fs = self.footsteps
         n = len(fs)
-        pos = {Side.LEFT: self.left0, Side.RIGHT: self.right0}
+        pos = {LEFT: self.left0, RIGHT: self.right0}
         prev_zmp = between_feet(self.left0, self.right0)
         prev_zp = self.base_height
         prev_support: Side | str = "both"
         height = self.base_height
         for seg in self.segments:
-            seg.left, seg.right = pos[Side.LEFT], pos[Side.RIGHT]
+            seg.left, seg.right = pos[LEFT], pos[RIGHT]
             if seg.kind == "SSP":
                 swing = fs[seg.step].side
                 stance = other_side(swing)
@@ -276,8 +276,8 @@ class Timeline:
                     target = stance_zmp(pos[takes_load], takes_load, g)[0]
                     zp_target = float(pos[takes_load][2])
                 else:
-                    target = between_feet(pos[Side.LEFT], pos[Side.RIGHT])
-                    zp_target = 0.5 * float(pos[Side.LEFT][2] + pos[Side.RIGHT][2])
+                    target = between_feet(pos[LEFT], pos[RIGHT])
+                    zp_target = 0.5 * float(pos[LEFT][2] + pos[RIGHT][2])
                 seg.stance, seg.previous, seg.swing = takes_load, prev_support, None
                 seg.zmp0, seg.zmp1 = _frozen(prev_zmp), _frozen(target)
                 seg.zp0, seg.zp1 = prev_zp, zp_target
@@ -402,7 +402,7 @@ class Timeline:
                     zmp[lo:hi] = seg.zmp_override.eval(ts[lo:hi])
                 if seg.kind != "SSP" or seg.swing_traj is None:
                     continue
-                f = 0 if seg.swing is Side.LEFT else 1
+                f = 0 if seg.swing is LEFT else 1
                 ov = seg.swing_override
                 cut = hi if ov is None else lo + int(np.searchsorted(ts[lo:hi], ov[0], side="left"))
                 if cut > lo:

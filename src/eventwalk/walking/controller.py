@@ -36,7 +36,13 @@ from eventwalk.control.contact import Contact, ContactDetector
 from eventwalk.control.estimation import Estimate, StateEstimator
 from eventwalk.control.kinematics import Rows9, rpy_to_rows
 from eventwalk.control.lumping import lump_three_mass
-from eventwalk.control.stabilizer import FootOffsets, FootTask, Inclination, Stabilizer
+from eventwalk.control.stabilizer import (
+    FootOffset,
+    FootOffsets,
+    FootTask,
+    Inclination,
+    Stabilizer,
+)
 from eventwalk.control.swing_descent import SwingDescent
 from eventwalk.control.swing_height import SwingHeightFeedback
 from eventwalk.control.toe_off import ToeOff
@@ -47,7 +53,7 @@ from eventwalk.planning.footsteps import plan_straight
 from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.records import CommandRecord, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
-from eventwalk.types import SIDES, FloatArray, PhaseName, Side
+from eventwalk.types import LEFT, RIGHT, SIDES, FloatArray, PhaseName, Side
 from eventwalk.walking.telemetry import Telemetry
 
 Vec3 = tuple[float, float, float]
@@ -195,22 +201,22 @@ class WalkingController:
         The feet under force control that are sensed on the ground anchor the base (a
         gliding swing foot in the air does not); if none is, the planned support does.
         """
-        left = cmd.force_left and (contact.state[Side.LEFT] or cmd.swing is not Side.LEFT)
-        right = cmd.force_right and (contact.state[Side.RIGHT] or cmd.swing is not Side.RIGHT)
+        left = cmd.force_left and (contact.state[LEFT] or cmd.swing is not LEFT)
+        right = cmd.force_right and (contact.state[RIGHT] or cmd.swing is not RIGHT)
         stance: str
         if left and right:
             stance = "both"
         elif left:
-            stance = Side.LEFT
+            stance = LEFT
         elif right:
-            stance = Side.RIGHT
+            stance = RIGHT
         else:
             stance = "both" if cmd.swing is None else cmd.swing.other
         k0, k1, k2 = self.ankle
         l0, l1, l2 = cmd.foot_left.tolist()
         r0, r1, r2 = cmd.foot_right.tolist()
-        anchor = {Side.LEFT: (l0 + k0, l1 + k1, l2 + k2), Side.RIGHT: (r0 + k0, r1 + k1, r2 + k2)}
-        ground = 0.5 * (l2 + r2) if stance == "both" else (l2 if stance == Side.LEFT else r2)
+        anchor = {LEFT: (l0 + k0, l1 + k1, l2 + k2), RIGHT: (r0 + k0, r1 + k1, r2 + k2)}
+        ground = 0.5 * (l2 + r2) if stance == "both" else (l2 if stance == LEFT else r2)
         return self.estimator.update(s, stance, anchor, ground_z=ground)
 
     def _lower_swing(self, cmd: Command, est: Estimate) -> SwingLowering | None:
@@ -219,9 +225,9 @@ class WalkingController:
         sw = cmd.swing
         if not cmd.lower_swing or sw is None:
             return None
-        share = cmd.load_left if sw is Side.LEFT else 1.0 - cmd.load_left
+        share = cmd.load_left if sw is LEFT else 1.0 - cmd.load_left
         at_reach = self._q_last[_KNEE[sw]] < self._knee_lo + REACH_MARGIN
-        fz = est.fz_left if sw is Side.LEFT else est.fz_right
+        fz = est.fz_left if sw is LEFT else est.fz_right
         return SwingLowering(
             sw, self.descent.lower(sw, share * self.stabilizer.weight, fz, at_reach)
         )
@@ -233,10 +239,10 @@ class WalkingController:
         """The stabilizer's foot offsets; a lowered swing foot is not force controlled and
         the stance foot is the only support."""
         load_left = cmd.load_left
-        force = {Side.LEFT: cmd.force_left, Side.RIGHT: cmd.force_right}
+        force = {LEFT: cmd.force_left, RIGHT: cmd.force_right}
         if lowering is not None:
             force[lowering.side] = False
-            load_left = 0.0 if lowering.side is Side.LEFT else 1.0
+            load_left = 0.0 if lowering.side is LEFT else 1.0
         cop_ref = self._cop_refs(s.t, cmd)
         fl, fr = cmd.foot_left.tolist(), cmd.foot_right.tolist()
         gyro = s.imu_gyro.tolist()
@@ -245,11 +251,11 @@ class WalkingController:
                 math.radians(est.roll_deg), math.radians(est.pitch_deg), gyro[0], gyro[1]
             ),
             FootTask(
-                force[Side.LEFT], contact.state[Side.LEFT], load_left, (fl[0], fl[1]),
+                force[LEFT], contact.state[LEFT], load_left, (fl[0], fl[1]),
                 cop_ref[0], est.fz_left, est.cop_left,
             ),
             FootTask(
-                force[Side.RIGHT], contact.state[Side.RIGHT], 1.0 - load_left, (fr[0], fr[1]),
+                force[RIGHT], contact.state[RIGHT], 1.0 - load_left, (fr[0], fr[1]),
                 cop_ref[1], est.fz_right, est.cop_right,
             ),
         )  # fmt: skip
@@ -276,7 +282,7 @@ class WalkingController:
     ) -> FootOffsets:
         """The stabilizer's offsets plus the glide's lowering of the swing foot and, in the
         SSP, the swing foot's height from the encoders (:class:`SwingHeightFeedback`)."""
-        dz = {Side.LEFT: offsets.left.dz, Side.RIGHT: offsets.right.dz}
+        dz = {LEFT: offsets.left.dz, RIGHT: offsets.right.dz}
         if lowering is not None:
             dz[lowering.side] += self.descent.foot_offset(lowering.side)
         sw = cmd.swing
@@ -286,9 +292,10 @@ class WalkingController:
             (cmd.foot_left, cmd.foot_right),
             touching=sw is not None and contact.touching[sw],
         )
+        ol, orr = offsets
         return FootOffsets(
-            offsets.left._replace(dz=dz[Side.LEFT] + height[0]),
-            offsets.right._replace(dz=dz[Side.RIGHT] + height[1]),
+            FootOffset(ol.roll, ol.pitch, dz[LEFT] + height[0]),
+            FootOffset(orr.roll, orr.pitch, dz[RIGHT] + height[1]),
         )
 
     def _lower_body(self, cmd: Command) -> Command:
@@ -375,7 +382,8 @@ class WalkingController:
         in which a phase folded an offset into the plan (the nominal command jumps, the
         total does not) the previous feedforward is kept.
         """
-        nominal = self._leg_targets(cmd, None)._replace(body=body)
+        pattern = self._leg_targets(cmd, None)
+        nominal = LegTargets(body, *pattern[1:])
         qn = self._solve_legs(cmd, nominal).q
         qn_prev = self._qn_prev
         if qn_prev is not None and not cmd.folded:
@@ -392,7 +400,7 @@ class WalkingController:
         if lowering is not None:
             offset = {**offset, lowering.side: lowering.offset}
         return PhaseFeedback(
-            {Side.LEFT: (al[0], al[1], al[2] - ah), Side.RIGHT: (ar[0], ar[1], ar[2] - ah)},
+            {LEFT: (al[0], al[1], al[2] - ah), RIGHT: (ar[0], ar[1], ar[2] - ah)},
             offset,
         )
 
@@ -405,8 +413,8 @@ class WalkingController:
         fb = self._feedback.feet_measured
         return Telemetry(
             est.t, cmd.phase, cmd.step, (zr[0], zr[1]), est.zmp, com.model_com, est.com,
-            est.pitch_deg, est.roll_deg, contact.state[Side.LEFT], contact.state[Side.RIGHT],
+            est.pitch_deg, est.roll_deg, contact.state[LEFT], contact.state[RIGHT],
             est.fz_left, est.fz_right, limited, est.cop_left, est.cop_right,
             (fl[0], fl[1], fl[2] + offsets.left.dz), (fr[0], fr[1], fr[2] + offsets.right.dz),
-            fb[Side.LEFT], fb[Side.RIGHT],
+            fb[LEFT], fb[RIGHT],
         )  # fmt: skip
