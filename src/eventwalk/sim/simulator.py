@@ -187,8 +187,8 @@ class Simulator:
         for g in range(m.ngeom):
             if m.geom_bodyid[g] != 0 and m.geom_contype[g] != 0 and g not in soles:
                 fall[g] = True
-        self._fall_geom = fall
-        self.sole_geoms = frozenset(soles)
+        self._fall_list: list[bool] = fall.tolist()
+        """Per geom: its contact with the world means a fall."""
 
         self._flags = int(m.opt.disableflags)
         self._flags_nosensor = self._flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
@@ -213,7 +213,6 @@ class Simulator:
         self._d_qvel = d.qvel
         self._d_xmat = d.xmat
         self._d_warning_number = d.warning.number
-        self._fall_list: list[bool] = fall.tolist()
         self.reset_standing()
 
     @staticmethod
