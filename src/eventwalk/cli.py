@@ -214,11 +214,12 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
 
 def cmd_model(args: argparse.Namespace) -> int:
-    from eventwalk.robot.model import build_mjcf, compile_model, describe
+    from eventwalk.robot.model import compile_model, describe
+    from eventwalk.sim.scene import build_scene
 
     _check_writable("--out", args.out)
     params = config_of_args(args, RunConfig()).robot
-    args.out.write_text(build_mjcf(params))
+    args.out.write_text(build_scene(params))  # the robot on the ground, as a viewer loads it
     info = describe(compile_model(params))
     print(f"wrote {args.out}")
     print(f"mass {info['total_mass_kg']:.1f} kg, height {info['height_m']:.2f} m, "
