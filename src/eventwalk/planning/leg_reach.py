@@ -42,7 +42,8 @@ from eventwalk.types import GRAVITY, FloatArray
 Vec3 = tuple[float, float, float]
 BoolArray = NDArray[np.bool_]
 REACH_MARGIN = math.radians(6.0)
-"""A swing leg is stretched no further than this short of its knee's software limit."""
+"""A swing leg is stretched no further than this short of its knee's software limit (the
+glide's force control stops lowering a swing foot there, in every mode)."""
 _DX_GRID = np.linspace(-0.5, 0.5, 201)
 """Horizontal hip-ankle offsets of the table [m] (5 mm apart)."""
 _DZ_STEP = 0.0005

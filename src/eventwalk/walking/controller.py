@@ -35,81 +35,43 @@ from eventwalk.config import RunConfig
 from eventwalk.control import ik
 from eventwalk.control.contact import Contact, ContactDetector
 from eventwalk.control.estimation import Estimate, StateEstimator
-from eventwalk.control.kinematics import Rows9, rpy_to_matrix, rpy_to_rows
+from eventwalk.control.kinematics import Rows9, rpy_to_rows
 from eventwalk.control.lumping import lump_three_mass
-from eventwalk.control.stabilizer import FootOffsets, FootTask, Inclination, Stabilizer
+from eventwalk.control.stabilizer import (
+    FootOffset,
+    FootOffsets,
+    FootTask,
+    Inclination,
+    Stabilizer,
+)
 from eventwalk.control.swing_descent import SwingDescent
 from eventwalk.control.swing_height import SwingHeightFeedback
+from eventwalk.control.toe_off import ToeOff
 from eventwalk.phases.base import Command, PhaseFeedback, StepEvent
 from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
 from eventwalk.planning.footsteps import plan_straight
 from eventwalk.planning.height_plan import HeightPlan
-from eventwalk.planning.leg_reach import LegMargins, LegReach, margins
+from eventwalk.planning.leg_reach import REACH_MARGIN, LegMargins, LegReach, margins
 from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.records import CommandRecord, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
-from eventwalk.types import SIDES, FloatArray, PhaseName, Side
+from eventwalk.types import LEFT, RIGHT, SIDES, FloatArray, PhaseName, Side
+from eventwalk.walking.telemetry import Telemetry
 
 Vec3 = tuple[float, float, float]
 XY = tuple[float, float]
 _EYE = np.eye(3)
 _EYE9: Rows9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 _QUAT_ID = (1.0, 0.0, 0.0, 0.0)
-TOE_OFF_MARGIN = math.radians(3.0)
-"""Toe-off keeps a trailing swing foot's ankle pitch this far inside its software range."""
-REACH_MARGIN = math.radians(6.0)
-"""A gliding swing foot is not lowered further once its knee is this close to straight."""
-TOE_OFF_MAX = math.radians(40.0)
-"""Largest toe-off pitch (inside the toe joint's software range)."""
-TOE_OFF_ITERATIONS = 4
 HEEL_LIFT = math.radians(8.0)
 """impact+glide+height: the stance heel may lift this far in a glide (the legs' reach counts
 the ankle's range this much wider)."""
+HEEL_LIFT_ITERATIONS = 12
+"""impact+glide+height: toe-off iterations (a foot far behind the low body needs more)."""
 COM_CORRECTION_GAIN = 0.5
 """Share of the whole-body CoM error corrected per cycle by the IK's body position."""
 _KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in SIDES}
-_ANKLE_PITCH = {s: JOINT_NAMES.index(f"{s}_ankle_pitch") for s in SIDES}
-
-
-class Telemetry(NamedTuple):
-    """What the controller logs each cycle (world frame, SI units; points are tuples).
-
-    Attributes:
-        t, phase, step: the cycle's time, phase and step.
-        zmp_ref, zmp: the commanded ZMP and the one measured by the F/T sensors (x, y).
-        cog_ref, cog: the three-mass model's CoM of the command and the estimated CoM.
-        pitch_deg, roll_deg: the upper body's inclination (IMU).
-        contact_left, contact_right: the debounced contact.
-        fz_left, fz_right: the feet's measured normal forces [N].
-        joint_limit: the IK clipped a joint this cycle.
-        cop_left, cop_right: each foot's measured centre of pressure (x, y; NaN unloaded).
-        foot_ref_left, foot_ref_right: the commanded ground points under the ankles, the
-            stabilizer's vertical offsets included (x, y, z).
-        foot_left, foot_right: the ground points under the ankles by the kinematics from
-            the supporting foot (x, y, z).
-    """
-
-    t: float
-    phase: PhaseName
-    step: int
-    zmp_ref: XY
-    zmp: XY
-    cog_ref: Vec3
-    cog: Vec3
-    pitch_deg: float
-    roll_deg: float
-    contact_left: bool
-    contact_right: bool
-    fz_left: float
-    fz_right: float
-    joint_limit: bool
-    cop_left: XY
-    cop_right: XY
-    foot_ref_left: Vec3
-    foot_ref_right: Vec3
-    foot_left: Vec3
-    foot_right: Vec3
 
 
 class SwingLowering(NamedTuple):
@@ -192,7 +154,7 @@ class WalkingController:
             cfg.control, float(self.estimator.model.body_mass.sum()), self.dt,
             swing_yield=cfg.impact_enabled,
         )  # fmt: skip
-        self._ankle_lo = p.software_range("r_ankle_pitch")[0]
+        self._toe_off = ToeOff(p) if self.reach is None else ToeOff(p, HEEL_LIFT_ITERATIONS)
         self._knee_lo = p.software_range("l_knee")[0]
         # the state carried from one cycle to the next (assigned in ``step`` only)
         self.com_correction: Vec3 = (0.0, 0.0, 0.0)
@@ -258,22 +220,22 @@ class WalkingController:
         The feet under force control that are sensed on the ground anchor the base (a
         gliding swing foot in the air does not); if none is, the planned support does.
         """
-        left = cmd.force_left and (contact.state[Side.LEFT] or cmd.swing is not Side.LEFT)
-        right = cmd.force_right and (contact.state[Side.RIGHT] or cmd.swing is not Side.RIGHT)
+        left = cmd.force_left and (contact.state[LEFT] or cmd.swing is not LEFT)
+        right = cmd.force_right and (contact.state[RIGHT] or cmd.swing is not RIGHT)
         stance: str
         if left and right:
             stance = "both"
         elif left:
-            stance = Side.LEFT
+            stance = LEFT
         elif right:
-            stance = Side.RIGHT
+            stance = RIGHT
         else:
             stance = "both" if cmd.swing is None else cmd.swing.other
         k0, k1, k2 = self.ankle
         l0, l1, l2 = cmd.foot_left.tolist()
         r0, r1, r2 = cmd.foot_right.tolist()
-        anchor = {Side.LEFT: (l0 + k0, l1 + k1, l2 + k2), Side.RIGHT: (r0 + k0, r1 + k1, r2 + k2)}
-        ground = 0.5 * (l2 + r2) if stance == "both" else (l2 if stance == Side.LEFT else r2)
+        anchor = {LEFT: (l0 + k0, l1 + k1, l2 + k2), RIGHT: (r0 + k0, r1 + k1, r2 + k2)}
+        ground = 0.5 * (l2 + r2) if stance == "both" else (l2 if stance == LEFT else r2)
         return self.estimator.update(s, stance, anchor, ground_z=ground)
 
     def _lower_swing(self, cmd: Command, est: Estimate) -> SwingLowering | None:
@@ -282,9 +244,9 @@ class WalkingController:
         sw = cmd.swing
         if not cmd.lower_swing or sw is None:
             return None
-        share = cmd.load_left if sw is Side.LEFT else 1.0 - cmd.load_left
+        share = cmd.load_left if sw is LEFT else 1.0 - cmd.load_left
         at_reach = self._q_last[_KNEE[sw]] < self._knee_lo + REACH_MARGIN
-        fz = est.fz_left if sw is Side.LEFT else est.fz_right
+        fz = est.fz_left if sw is LEFT else est.fz_right
         return SwingLowering(
             sw, self.descent.lower(sw, share * self.stabilizer.weight, fz, at_reach)
         )
@@ -296,10 +258,10 @@ class WalkingController:
         """The stabilizer's foot offsets; a lowered swing foot is not force controlled and
         the stance foot is the only support."""
         load_left = cmd.load_left
-        force = {Side.LEFT: cmd.force_left, Side.RIGHT: cmd.force_right}
+        force = {LEFT: cmd.force_left, RIGHT: cmd.force_right}
         if lowering is not None:
             force[lowering.side] = False
-            load_left = 0.0 if lowering.side is Side.LEFT else 1.0
+            load_left = 0.0 if lowering.side is LEFT else 1.0
         cop_ref = self._cop_refs(s.t, cmd)
         fl, fr = cmd.foot_left.tolist(), cmd.foot_right.tolist()
         gyro = s.imu_gyro.tolist()
@@ -308,11 +270,11 @@ class WalkingController:
                 math.radians(est.roll_deg), math.radians(est.pitch_deg), gyro[0], gyro[1]
             ),
             FootTask(
-                force[Side.LEFT], contact.state[Side.LEFT], load_left, (fl[0], fl[1]),
+                force[LEFT], contact.state[LEFT], load_left, (fl[0], fl[1]),
                 cop_ref[0], est.fz_left, est.cop_left,
             ),
             FootTask(
-                force[Side.RIGHT], contact.state[Side.RIGHT], 1.0 - load_left, (fr[0], fr[1]),
+                force[RIGHT], contact.state[RIGHT], 1.0 - load_left, (fr[0], fr[1]),
                 cop_ref[1], est.fz_right, est.cop_right,
             ),
         )  # fmt: skip
@@ -339,7 +301,7 @@ class WalkingController:
     ) -> FootOffsets:
         """The stabilizer's offsets plus the glide's lowering of the swing foot and, in the
         SSP, the swing foot's height from the encoders (:class:`SwingHeightFeedback`)."""
-        dz = {Side.LEFT: offsets.left.dz, Side.RIGHT: offsets.right.dz}
+        dz = {LEFT: offsets.left.dz, RIGHT: offsets.right.dz}
         if lowering is not None:
             dz[lowering.side] += self.descent.foot_offset(lowering.side)
         sw = cmd.swing
@@ -349,9 +311,10 @@ class WalkingController:
             (cmd.foot_left, cmd.foot_right),
             touching=sw is not None and contact.touching[sw],
         )
+        ol, orr = offsets
         return FootOffsets(
-            offsets.left._replace(dz=dz[Side.LEFT] + height[0]),
-            offsets.right._replace(dz=dz[Side.RIGHT] + height[1]),
+            FootOffset(ol.roll, ol.pitch, dz[LEFT] + height[0]),
+            FootOffset(orr.roll, orr.pitch, dz[RIGHT] + height[1]),
         )
 
     def _lower_body(self, cmd: Command) -> Command:
@@ -389,65 +352,36 @@ class WalkingController:
 
     def _solve_legs(self, cmd: Command, x: LegTargets) -> ik.IKResult:
         """The leg IK of the targets, with toe-off of a swing foot whose ankle would near its
-        limit (:meth:`_toe_off`)."""
+        limit (:class:`~eventwalk.control.toe_off.ToeOff`)."""
         res = ik.solve(
             self.robot, x.body, _EYE9, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
         )
         sw = cmd.swing
-        if sw is not None and cmd.phase == PhaseName.SSP and not self._ankle_clear(res, sw):
-            # impact+glide+height: after a deep drop the foot still up on the step is far
-            # behind the low body; its toe-off converges in more iterations
-            res = self._toe_off(res, sw, x, TOE_OFF_ITERATIONS if self.reach is None else 12)
-        elif self.reach is not None and sw is not None and cmd.lower_swing:
-            # impact+glide+height: the body sinks into the stance leg; when its ankle runs
-            # out of range the stance heel lifts (the glide's ZMP is on the toe already)
-            if not self._ankle_clear(res, sw.other):
-                res = self._toe_off(res, sw.other, x, 12)
-        elif self.reach is not None and cmd.phase == PhaseName.DSP:
-            # impact+glide+height: after a deep drop the body is low and far ahead of the
-            # foot still up on the step; in the (shortened) DSP that trailing foot rolls
-            # onto its toe too, rather than its ankle reaching the limit
-            rear = Side.LEFT if cmd.foot_left[0] < cmd.foot_right[0] else Side.RIGHT
-            if not self._ankle_clear(res, rear):
-                res = self._toe_off(res, rear, x, 12)
+        if sw is not None and cmd.phase == PhaseName.SSP and self._toe_off.needed(res, sw):
+            res = self._toe_off.solve(
+                res, sw, x.body, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
+            )
+        elif self.reach is not None:
+            res = self._heel_lift(cmd, res, x)
         return res
 
-    def _ankle_clear(self, res: ik.IKResult, swing: Side) -> bool:
-        return float(res.q[_ANKLE_PITCH[swing]]) >= self._ankle_lo + TOE_OFF_MARGIN
-
-    def _toe_off(
-        self, res: ik.IKResult, swing: Side, x: LegTargets, iterations: int = TOE_OFF_ITERATIONS
-    ) -> ik.IKResult:
-        """Lift the heel of a trailing swing foot about its toe joint (toe-off).
-
-        A foot lifted far behind the body would need more ankle dorsiflexion than the joint
-        has. Before that, the foot pitches toes-down by ``theta`` about the toe joint's axis
-        on the sole, the toe segment staying level where the plan has it (toe joint
-        ``-theta``), so the ankle's angle stays ``TOE_OFF_MARGIN`` inside its range; as the
-        foot swings forward ``theta`` returns to zero. Continuous in ``theta``.
-        """
-        p = self.robot
-        i = _ANKLE_PITCH[swing]
-        lo = self._ankle_lo + TOE_OFF_MARGIN
-        body = np.array(x.body)
-        al, ar = np.array(x.ankle_left), np.array(x.ankle_right)
-        rl, rr = np.array(x.rot_left).reshape(3, 3), np.array(x.rot_right).reshape(3, 3)
-        toe_x = p.sole_length - p.heel_back - p.toe_length
-        h = p.ankle_height
-        theta = 0.0
-        for _ in range(iterations):
-            # the ankle's deficit adds to the pitch (the leg changes little between solves)
-            theta = min(theta + lo - float(res.q[i]), TOE_OFF_MAX)
-            # rotate the foot about the toe joint's axis point (toe_x, 0, -h)
-            c, s_ = math.cos(theta), math.sin(theta)
-            shift = np.array([toe_x * (1.0 - c) + h * s_, 0.0, toe_x * s_ + h * (c - 1.0)])
-            pitch = rpy_to_matrix(0.0, theta, 0.0)
-            if swing is Side.LEFT:
-                res = ik.solve(p, body, _EYE, al + shift, rl @ pitch, ar, rr, toe_left=-theta)
-            else:
-                res = ik.solve(p, body, _EYE, al, rl, ar + shift, rr @ pitch, toe_right=-theta)
-            if float(res.q[i]) >= lo - 1e-9 or theta >= TOE_OFF_MAX:
-                break
+    def _heel_lift(self, cmd: Command, res: ik.IKResult, x: LegTargets) -> ik.IKResult:
+        """impact+glide+height: a supporting foot whose ankle runs out of range lifts its
+        heel about the toe joint (the toe-off's IK): in a glide the stance foot, as the body
+        sinks into it (the glide's ZMP is on the toe already); in a DSP the rear foot, still
+        up on the step far behind the low body after a deep drop."""
+        sw = cmd.swing
+        if sw is not None and cmd.lower_swing:
+            foot = sw.other
+        elif cmd.phase == PhaseName.DSP:
+            foot = LEFT if cmd.foot_left[0] < cmd.foot_right[0] else RIGHT
+        else:
+            return res
+        if not self._toe_off.needed(res, foot):
+            return res
+        return self._toe_off.solve(
+            res, foot, x.body, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
+        )
         return res
 
     def _match_com(self, cmd: Command, body: Vec3, q: FloatArray) -> ComMatch:
@@ -488,7 +422,8 @@ class WalkingController:
         in which a phase folded an offset into the plan (the nominal command jumps, the
         total does not) the previous feedforward is kept.
         """
-        nominal = self._leg_targets(cmd, None)._replace(body=body)
+        pattern = self._leg_targets(cmd, None)
+        nominal = LegTargets(body, *pattern[1:])
         qn = self._solve_legs(cmd, nominal).q
         qn_prev = self._qn_prev
         if qn_prev is not None and not cmd.folded:
@@ -522,7 +457,7 @@ class WalkingController:
         if lowering is not None:
             offset = {**offset, lowering.side: lowering.offset}
         return PhaseFeedback(
-            {Side.LEFT: (al[0], al[1], al[2] - ah), Side.RIGHT: (ar[0], ar[1], ar[2] - ah)},
+            {LEFT: (al[0], al[1], al[2] - ah), RIGHT: (ar[0], ar[1], ar[2] - ah)},
             offset,
             leg,
         )
@@ -536,8 +471,8 @@ class WalkingController:
         fb = self._feedback.feet_measured
         return Telemetry(
             est.t, cmd.phase, cmd.step, (zr[0], zr[1]), est.zmp, com.model_com, est.com,
-            est.pitch_deg, est.roll_deg, contact.state[Side.LEFT], contact.state[Side.RIGHT],
+            est.pitch_deg, est.roll_deg, contact.state[LEFT], contact.state[RIGHT],
             est.fz_left, est.fz_right, limited, est.cop_left, est.cop_right,
             (fl[0], fl[1], fl[2] + offsets.left.dz), (fr[0], fr[1], fr[2] + offsets.right.dz),
-            fb[Side.LEFT], fb[Side.RIGHT],
+            fb[LEFT], fb[RIGHT],
         )  # fmt: skip
