@@ -158,3 +158,24 @@ def test_public_names_stay_where_they_were() -> None:
     from eventwalk.robot.params import RobotParams, ServoParams  # noqa: F401
 
     assert config.ConfigError is __import__("eventwalk.checks").checks.ConfigError
+
+
+def test_the_height_mode_and_its_section() -> None:
+    """impact+glide+height validates, has the glide's transitions, and only its digest
+    depends on the height section (the paper's modes keep their store keys)."""
+    import dataclasses
+
+    from eventwalk.config import MODES, ConfigError, HeightConfig
+
+    assert "impact+glide+height" in MODES
+    cfg = RunConfig(mode="impact+glide+height").validate()
+    assert cfg.glide_enabled and cfg.impact_enabled and cfg.height_enabled
+    deeper = RunConfig(mode="impact+glide+height", height=HeightConfig(swing_slack=0.05))
+    assert deeper.digest() != cfg.digest()
+    paper = RunConfig(mode="impact+glide")
+    changed = dataclasses.replace(paper, height=HeightConfig(swing_slack=0.05))
+    assert changed.digest() == paper.digest()
+    import pytest
+
+    with pytest.raises(ConfigError, match="height.max_acc"):
+        RunConfig(mode="impact+glide+height", height=HeightConfig(max_acc=20.0)).validate()

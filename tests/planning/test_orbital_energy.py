@@ -94,3 +94,16 @@ def test_blend_into_eq8_starts_at_rest_and_ends_at_one():
     h = 1e-6
     num = (blend_weight(0.03 + h, 0.1)[0] - blend_weight(0.03 - h, 0.1)[0]) / (2 * h)
     assert blend_weight(0.03, 0.1)[1] == pytest.approx(num, rel=1e-6)
+
+
+def test_the_foothold_takes_the_actual_pendulum_height() -> None:
+    """impact+glide+height passes the time-varying height: ``None`` is the stored one; a
+    taller pendulum (the CoG over a foot that went lower) puts the pivot further ahead."""
+    from eventwalk.planning.orbital_energy import GlideReference, glide_foothold
+
+    ref = GlideReference.at_end_of_ssp(0.0, 0.5, 0.15, 1.04)
+    base = glide_foothold(ref, 0.3, 0.05, 0.6, 1.0, 0.75)
+    same = glide_foothold(ref, 0.3, 0.05, 0.6, 1.0, 0.75, z=1.04)
+    taller = glide_foothold(ref, 0.3, 0.05, 0.6, 1.0, 0.75, z=1.14)
+    assert base is not None and same == base and taller is not None
+    assert taller[0] > base[0]
