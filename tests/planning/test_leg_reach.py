@@ -80,3 +80,10 @@ def test_margins_of_a_command() -> None:
     assert m.swing_slack == pytest.approx(reach.swing_slack(0.15, HIP))
     assert m.stance_room == pytest.approx(reach.stance_room(-0.15, HIP))
     assert np.isfinite(m.swing_slack) and m.stance_room > 0.0
+
+
+def test_a_lifted_stance_heel_gives_the_stance_leg_more_room() -> None:
+    flat_foot = drop_limit(ROBOT, 0.30, HIP)
+    lifted = drop_limit(ROBOT, 0.30, HIP, heel_lift=math.radians(8.0))
+    assert lifted.swing_reach == flat_foot.swing_reach
+    assert lifted.stance_room > flat_foot.stance_room + 0.03

@@ -141,7 +141,9 @@ class DropLimit:
     hip_height: float
 
 
-def drop_limit(robot: RobotParams, step_length: float, hip_height: float) -> DropLimit:
+def drop_limit(
+    robot: RobotParams, step_length: float, hip_height: float, heel_lift: float = 0.0
+) -> DropLimit:
     """The physical limit of a blind step down (module doc).
 
     At the end of the SSP of the default gait the hip is midway between the feet: the
@@ -150,8 +152,11 @@ def drop_limit(robot: RobotParams, step_length: float, hip_height: float) -> Dro
     ``knee_lo + REACH_MARGIN``) plus the hip's room on the stance leg (R2, R3)::
 
         D = [sqrt(L_max^2 - (s/2)^2) - h] + [h - z_min(-s/2)]
+
+    ``heel_lift`` [rad]: the stance heel may lift that far about the toe joint (0: the
+    stance foot flat, the geometry's own limit).
     """
-    reach = LegReach(robot)
+    reach = LegReach(robot, heel_lift)
     half = 0.5 * step_length
     swing = reach.swing_slack(half, hip_height)
     stance = reach.stance_room(-half, hip_height)
