@@ -30,7 +30,8 @@ def run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, s
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
-        (["--mode", "fast"], "--mode 'fast' is not one of normal, impact, impact+glide, all"),
+        (["--mode", "fast"],
+         "--mode 'fast' is not one of normal, impact, impact+glide, impact+glide+height, all"),
         (["--start", "-0.01"], "--start -0.01 is out of range [0, 0.3]"),
         (["--start", "nan"], "--start nan is out of range [0, 0.3]"),
         (["--stop", "0.5"], "--stop 0.5 is out of range [0, 0.3]"),
@@ -93,7 +94,8 @@ def fake_platform_run(mode: str, height: float, *, limit: dict[str, float]) -> d
             "max_abs_pitch_deg": 10 * height, "height_m": height}
 
 
-LIMITS = {"normal": 0.034, "impact": 0.077, "impact+glide": 0.0871}
+LIMITS = {"normal": 0.034, "impact": 0.077, "impact+glide": 0.0871,
+          "impact+glide+height": 0.0925}
 
 
 @pytest.fixture
@@ -155,7 +157,8 @@ def test_sweep_json_all_modes(
     doc = json.loads(j.read_text())
     assert list(doc) == ["modes"]
     got = {m: doc["modes"][m]["max_height_m"] for m in doc["modes"]}
-    assert got == {"normal": 0.034, "impact": 0.077, "impact+glide": 0.087}
+    assert got == {"normal": 0.034, "impact": 0.077, "impact+glide": 0.087,
+                   "impact+glide+height": 0.092}
     assert db.exists() and not (tmp_path / "out").exists()
 
 

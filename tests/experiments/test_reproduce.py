@@ -69,7 +69,8 @@ def fake_sweep(mode: str, max_h: float | None, inc: float = 0.001,
 def test_table1_against_the_paper() -> None:
     sweeps = {"normal": fake_sweep("normal", 0.034), "impact": fake_sweep("impact", 0.077),
               "impact+glide": fake_sweep("impact+glide", 0.087, failure="joint_limit",
-                                         joint="r_knee")}
+                                         joint="r_knee"),
+              "impact+glide+height": fake_sweep("impact+glide+height", 0.14)}
     t = table1(sweeps, increment_m=0.001, stop_m=0.15)
     assert list(t["modes"]) == list(MODES)
     assert t["modes"]["normal"]["max_height_m"] == 0.034
@@ -85,6 +86,10 @@ def test_table1_against_the_paper() -> None:
     assert "| impact+glide | 8.7 | 8.7 | joint limit (r_knee) at 8.8 cm |" in md
     assert "| impact/normal | 2.26 | 2.26 |" in md
     assert "| impact+glide/impact | 1.13 | 1.13 |" in md
+    # the fourth mode (beyond the paper): no paper value, its ratio to impact+glide
+    assert t["modes"]["impact+glide+height"]["paper_max_height_m"] is None
+    assert "| impact+glide+height | 14 | - | fall at 14.1 cm |" in md
+    assert "| impact+glide+height/impact+glide | 1.61 | - |" in md
     json.dumps(t)  # serialisable
 
 
@@ -215,7 +220,8 @@ def test_sweep_pitch_plot(tmp_path: Path) -> None:
 
 # -- the whole pipeline with fake walks -----------------------------------------------------
 
-FAKE_LIMIT = {"normal": 0.01, "impact": 0.02, "impact+glide": 0.025}
+FAKE_LIMIT = {"normal": 0.01, "impact": 0.02, "impact+glide": 0.025,
+              "impact+glide+height": 0.03}
 
 
 def _fake_logged_run(spec: RunSpec, base: Any = None) -> LoggedRun:
@@ -253,7 +259,7 @@ def test_reproduce_pipeline_with_fake_walks(monkeypatch: pytest.MonkeyPatch,
     out = tmp_path / "o"
     t = json.loads((out / "table1.json").read_text())
     assert {m: t["modes"][m]["max_height_m"] for m in MODES} == {
-        "normal": 0.01, "impact": 0.02, "impact+glide": 0.025}
+        "normal": 0.01, "impact": 0.02, "impact+glide": 0.025, "impact+glide+height": 0.03}
     assert res.errors == {}
     md = (out / "report.md").read_text()
     for piece in ("## Table 1", "## Fig. 9", "## Fig. 10-11", "## Fig. 8", "## Video"):
@@ -292,4 +298,4 @@ def test_figure_walks_survive_a_dead_worker(monkeypatch: pytest.MonkeyPatch) -> 
     assert set(got) == set(specs)
     assert got[specs[0]].ok
     assert [got[s].error for s in specs[1:]] == [
-        "RuntimeError: A process in the process pool was terminated abruptly"] * 2
+        "RuntimeError: A process in the process pool was terminated abruptly"] * (len(specs) - 1)
