@@ -274,8 +274,10 @@ class SimConfig:
 
 @dataclass(frozen=True)
 class HeightConfig:
-    """The mode ``impact+glide+height``: the body lowered into a glide (issue 10; the
-    :mod:`eventwalk.planning.height_plan`, :mod:`eventwalk.phases.glide_height`)."""
+    """The body lowered into a glide: the mode ``impact+glide+height`` only (issue 10).
+
+    See :mod:`eventwalk.planning.height_plan`, :mod:`eventwalk.phases.glide_height` and
+    docs/height.md."""
 
     swing_slack: Annotated[float, Range(0.0, 0.2, "m")] = 0.06
     """In a glide the swing leg keeps this much vertical reach below its commanded foot;
