@@ -85,6 +85,8 @@ def main() -> None:
         bad: list[str] = []
         _diff(ref_res[k], d, k, args.tol, bad)
         old = ref[f"log:{k}"]
+        if old.ndim == 2 and log.ndim == 2 and old.shape[1] < log.shape[1]:
+            log = log[:, : old.shape[1]]  # a recording from before the log gained columns
         if old.shape != log.shape:
             bad.append(f"{k}: log shape {old.shape} != {log.shape}")
             dmax = math.inf

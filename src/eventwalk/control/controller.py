@@ -73,13 +73,21 @@ class Telemetry:
     fz_left: float
     fz_right: float
     joint_limit: bool
+    cop_left: FloatArray
+    """The left foot's measured centre of pressure, world xy (NaN when unloaded)."""
+    cop_right: FloatArray
+    foot_ref_left: FloatArray
+    """The commanded ankle ground point of the left foot, world xyz (stabilizer and glide
+    height offsets included)."""
+    foot_ref_right: FloatArray
 
 
 # fast construction of the per-cycle frozen records (every field set, as their __init__ does)
 _new = object.__new__
 assert Telemetry.__slots__ == (
     "t", "phase", "step", "zmp_ref", "zmp", "cog_ref", "cog", "pitch_deg", "roll_deg",
-    "contact_left", "contact_right", "fz_left", "fz_right", "joint_limit",
+    "contact_left", "contact_right", "fz_left", "fz_right", "joint_limit", "cop_left",
+    "cop_right", "foot_ref_left", "foot_ref_right",
 )  # fmt: skip
 _TEL_SET = tuple(getattr(Telemetry, f).__set__ for f in Telemetry.__slots__)
 assert FootMeasurement.__slots__ == ("fz", "cop")
@@ -428,7 +436,8 @@ class WalkingController:
         tel = _new(Telemetry)
         (
             set_t, set_phase, set_step, set_zmp_ref, set_zmp, set_cog_ref, set_cog,
-            set_pitch, set_roll, set_cl, set_cr, set_fzl, set_fzr, set_jl,
+            set_pitch, set_roll, set_cl, set_cr, set_fzl, set_fzr, set_jl, set_copl, set_copr,
+            set_frl, set_frr,
         ) = _TEL_SET  # fmt: skip
         set_t(tel, t)
         set_phase(tel, cmd.phase)
@@ -444,6 +453,10 @@ class WalkingController:
         set_fzl(tel, est.fz_left)
         set_fzr(tel, est.fz_right)
         set_jl(tel, limited)
+        set_copl(tel, est.cop_left)
+        set_copr(tel, est.cop_right)
+        set_frl(tel, cmd.foot_left + np.array((0.0, 0.0, offsets.dz_left)))
+        set_frr(tel, cmd.foot_right + np.array((0.0, 0.0, offsets.dz_right)))
         self.telemetry = tel
         # velocity feedforward of the servos: the derivative of the *nominal* joint motion (the
         # IK of the pattern without the stabilizer's offsets, same body), unfiltered, so the

@@ -12,9 +12,9 @@ a plot and a video.
 
 from __future__ import annotations
 
-import csv
 import math
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -23,21 +23,12 @@ import numpy as np
 
 from eventwalk.config import RunConfig
 from eventwalk.control.controller import WalkingController
+from eventwalk.experiments.walk_log import LOG_COLUMNS, PHASES, LogRecorder, WalkLog
 from eventwalk.records import FloatArray
 from eventwalk.sim.simulator import Simulator
 from eventwalk.sim.terrain import Terrain
 
-PHASES = ("DSP", "SSP", "impact", "glide")
-LOG_COLUMNS = (
-    "t", "phase", "step", "zmp_ref_x", "zmp_ref_y", "zmp_x", "zmp_y",
-    "cog_ref_x", "cog_ref_y", "cog_ref_z", "cog_x", "cog_y", "cog_z",
-    "pitch_deg", "roll_deg", "left_contact", "right_contact", "left_fz", "right_fz",
-    "foot_left_x", "foot_left_y", "foot_left_z", "foot_right_x", "foot_right_y",
-    "foot_right_z", "true_pitch_deg", "true_roll_deg", "true_com_x", "true_com_y",
-    "true_com_z", "joint_limit",
-)
-_COL = {name: i for i, name in enumerate(LOG_COLUMNS)}
-
+__all__ = ["LOG_COLUMNS", "PHASES", "WalkLog", "WalkResult", "run_walk", "zmp_metrics"]
 
 @dataclass
 class WalkResult:
@@ -67,37 +58,6 @@ class WalkResult:
 
     def to_dict(self) -> dict[str, Any]:
         return asdict(self)
-
-
-@dataclass
-class WalkLog:
-    """The per-cycle time series of a walk (columns :data:`LOG_COLUMNS`)."""
-
-    data: FloatArray
-
-    def column(self, name: str) -> FloatArray:
-        return self.data[:, _COL[name]]
-
-    @property
-    def phases(self) -> list[str]:
-        return [PHASES[int(c)] for c in self.column("phase")]
-
-    def write_csv(self, path: str | Path) -> None:
-        with open(path, "w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(LOG_COLUMNS)
-            ip = _COL["phase"]
-            ints = {_COL[c] for c in ("step", "left_contact", "right_contact", "joint_limit")}
-            for row in self.data:
-                out: list[str] = []
-                for i, v in enumerate(row):
-                    if i == ip:
-                        out.append(PHASES[int(v)])
-                    elif i in ints:
-                        out.append(str(int(v)))
-                    else:
-                        out.append(f"{v:.6g}")
-                w.writerow(out)
 
 
 def support_polygon_distance(
@@ -196,8 +156,13 @@ def run_walk(
     video_path: str | Path | None = None,
     viewer: Any = None,
     height_m: float = 0.0,
+    observers: Sequence[Callable[[Simulator], object]] = (),
 ) -> tuple[WalkResult, WalkLog | None]:
-    """Simulate one walk. Returns the result and (with ``keep_log``) the per-cycle log."""
+    """Simulate one walk. Returns the result and (with ``keep_log``) the per-cycle log.
+
+    ``viewer`` and each of ``observers`` are called with the simulator after every control
+    cycle (a live view, a 3-D recording); the video file is closed however the walk ends.
+    """
     cfg.validate()
     sim = Simulator(cfg.robot, cfg.sim, terrain.boxes, seed=seed)
     ctl = WalkingController(cfg, ground_z=terrain.start_height)
@@ -205,63 +170,54 @@ def run_walk(
     sim.reset(base_pos, base_quat, q0)
     dt = cfg.sim.control_dt
     n_max = int(round(min(ctl.done_time, cfg.sim.max_time) / dt))
-    rows: list[tuple[float, ...]] = []  # the log's rows (LOG_COLUMNS), one per cycle
-    ankle_h = cfg.robot.ankle_height
     recorder = None
     if video_path is not None:
         from eventwalk.sim.render import VideoRecorder
 
         recorder = VideoRecorder(sim.model, str(video_path))
+    rows = LogRecorder(n_max, cfg.robot.ankle_height) if keep_log else None
     start_x = float(sim.truth().base_pos[0])
     failure: str | None = None
     max_pitch = max_roll = 0.0
-    phase_code = {p: float(i) for i, p in enumerate(PHASES)}
     n = 0
+    events = ctl.events
     wall0 = time.perf_counter()
-    for n in range(n_max):  # noqa: B007 (n: the cycles done, after the loop)
-        sensors = sim.read_sensors()
-        cmd = ctl.step(sensors)
-        sim.apply(cmd)
-        sim.step()
-        tel = ctl.telemetry
-        assert tel is not None
-        max_pitch = max(max_pitch, abs(tel.pitch_deg))
-        max_roll = max(max_roll, abs(tel.roll_deg))
-        if keep_log:
-            est = ctl.estimate_parts
-            assert est is not None
-            tr = sim.truth()
-            zr, zm = tel.zmp_ref.tolist(), tel.zmp.tolist()
-            cr, cg = tel.cog_ref.tolist(), tel.cog.tolist()
-            al, ar = est.ankle_left, est.ankle_right
-            roll, pitch, _ = tr.base_rpy.tolist()
-            com = tr.com.tolist()
-            rows.append((
-                tel.t, phase_code[tel.phase], tel.step, zr[0], zr[1], zm[0], zm[1],
-                cr[0], cr[1], cr[2], cg[0], cg[1], cg[2], tel.pitch_deg, tel.roll_deg,
-                tel.contact_left, tel.contact_right, tel.fz_left, tel.fz_right,
-                al[0], al[1], al[2] - ankle_h, ar[0], ar[1], ar[2] - ankle_h,
-                math.degrees(pitch), math.degrees(roll), com[0], com[1], com[2],
-                tel.joint_limit,
-            ))  # fmt: skip
+    try:
+        for n in range(n_max):  # noqa: B007 (n: the cycles done, after the loop)
+            n_events = len(events)
+            sensors = sim.read_sensors()
+            cmd = ctl.step(sensors)
+            sim.apply(cmd)
+            sim.step()
+            tel = ctl.telemetry
+            assert tel is not None
+            max_pitch = max(max_pitch, abs(tel.pitch_deg))
+            max_roll = max(max_roll, abs(tel.roll_deg))
+            if rows is not None:
+                est = ctl.estimate_parts
+                assert est is not None
+                tr = sim.truth()
+                roll, pitch, _ = tr.base_rpy.tolist()
+                rows.record(
+                    tel, sensors, cmd, sim.joint_torques(), (est.ankle_left, est.ankle_right),
+                    (pitch, roll, tr.com), events[-1].kind if len(events) > n_events else "",
+                )  # fmt: skip
+            if recorder is not None:
+                recorder.capture(sim.data)
+            if viewer is not None:
+                viewer(sim)
+            for observe in observers:
+                observe(sim)
+            failure = sim.check()
+            if failure is not None:
+                break
+    finally:
         if recorder is not None:
-            recorder.capture(sim.data)
-        if viewer is not None:
-            viewer(sim)
-        failure = sim.check()
-        if failure is not None:
-            break
+            recorder.close()
     wall = time.perf_counter() - wall0
-    if recorder is not None:
-        recorder.close()
     n_done = n + 1
     sim_time = n_done * dt
     fell = failure is not None
-    log = (
-        np.array(rows, dtype=np.float64).reshape(len(rows), len(LOG_COLUMNS))
-        if keep_log
-        else None
-    )
     limited = sorted(ctl.limited_joints)
     result = WalkResult(
         mode=cfg.mode,
@@ -282,7 +238,7 @@ def run_walk(
         seed=seed,
         height_m=height_m,
     )
-    walk_log = WalkLog(log) if log is not None else None
+    walk_log = rows.log() if rows is not None else None
     if walk_log is not None:
         p = cfg.robot
         sole = (p.heel_back, p.sole_length - p.heel_back, 0.5 * p.sole_width)

@@ -201,6 +201,7 @@ class Simulator:
 
         # state layout (compile_model checked the joint order)
         self._qadr = np.array([m.joint(n).qposadr[0] for n in JOINT_NAMES])
+        self._dofadr = np.array([m.joint(n).dofadr[0] for n in JOINT_NAMES])
         self._actadr = np.array([m.actuator(n).actadr[0] for n in JOINT_NAMES])
         self._filtered = self._actadr >= 0
         self._ctrl_lo = m.actuator_ctrlrange[:N_JOINTS, 0].copy()
@@ -458,3 +459,9 @@ class Simulator:
         set_fl_rpy(out, mat_to_rpy(xmat[lf]))
         set_fr_rpy(out, mat_to_rpy(xmat[rf]))
         return out
+
+    def joint_torques(self) -> FloatArray:
+        """The actuators' torque on each joint in the last physics step [N m], JOINT_NAMES
+        order: position loop plus damping loop, after the torque limits (``qfrc_actuator``).
+        For logging only; a copy."""
+        return self.data.qfrc_actuator[self._dofadr]
