@@ -1,4 +1,5 @@
-"""The paper's figures made from real runs (matplotlib, off-screen Agg backend).
+"""The paper's figures made from real runs (matplotlib ``Figure`` objects, no pyplot: the
+global backend is never switched).
 
 * :func:`plot_pitch_modes` (Fig. 9, Fig. 11): upper-body pitch against time, one curve per
   control mode; a mode that falls (or whose run failed) is left out and named in the figure;
@@ -20,19 +21,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.patches import Rectangle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.axes import Axes  # noqa: E402
-from matplotlib.patches import Rectangle  # noqa: E402
-
-from eventwalk.experiments.scenarios import LoggedRun, fmt_cm  # noqa: E402
-from eventwalk.experiments.sweep import SweepResult  # noqa: E402
-from eventwalk.experiments.walk import PHASES, WalkLog  # noqa: E402
-from eventwalk.planning.footsteps import Footstep  # noqa: E402
-from eventwalk.robot.params import RobotParams  # noqa: E402
+from eventwalk.experiments.plots import save
+from eventwalk.experiments.scenarios import LoggedRun, fmt_cm
+from eventwalk.experiments.sweep import SweepResult
+from eventwalk.experiments.walk import PHASES, WalkLog
+from eventwalk.planning.footsteps import Footstep
+from eventwalk.robot.params import RobotParams
 
 MODE_COLORS = {"normal": "tab:red", "impact": "tab:blue", "impact+glide": "tab:green"}
 MODE_STYLES = {"normal": (2.2, "-"), "impact": (1.3, "--"), "impact+glide": (1.0, "-")}
@@ -170,8 +169,8 @@ def plot_pitch_modes(
     (down: late contact, up: early or nominal).
     """
     info = PitchFigure(Path(path))
-    fig, axes = plt.subplots(len(panels), 1, figsize=(10, 3.6 * len(panels) + 0.6),
-                             squeeze=False)
+    fig = Figure(figsize=(10, 3.6 * len(panels) + 0.6))
+    axes = fig.subplots(len(panels), 1, squeeze=False)
     for ax, (heading, runs) in zip(axes[:, 0], panels, strict=True):
         _pitch_panel(ax, runs, edge_step, event_steps, info, heading)
     axes[-1, 0].set_xlabel(
@@ -179,9 +178,7 @@ def plot_pitch_modes(
         "down = late, up = early/nominal)"
     )
     fig.suptitle(title, fontsize=11)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return info
 
 
@@ -291,15 +288,14 @@ def plot_glide_topview(
     """
     path = Path(path)
     ok = [r for r in (run, compare) if r is not None and r.ok and r.log is not None]
-    fig, axes = plt.subplots(1, max(1, len(ok)), figsize=(6.5 * max(1, len(ok)), 4.3),
-                             squeeze=False)
+    fig = Figure(figsize=(6.5 * max(1, len(ok)), 4.3))
+    axes = fig.subplots(1, max(1, len(ok)), squeeze=False)
     if not run.ok or run.log is None:
         note = f"no figure: {run.spec.label}: {run.error or 'no log'}"
         axes[0, 0].text(0.5, 0.5, note, ha="center", va="center", wrap=True,
                         transform=axes[0, 0].transAxes)
         axes[0, 0].set_axis_off()
         fig.savefig(path, dpi=110)
-        plt.close(fig)
         return GlideFigure(path, 0, note)
     window = _glide_window(run, step)
     n_glide = _topview_panel(axes[0, 0], run, step, footholds, robot, window,
@@ -324,15 +320,14 @@ def plot_glide_topview(
         _topview_panel(axes[0, 1], compare, step, footholds, robot, cw,
                        f"{compare.spec.mode}, {fmt_cm(compare.spec.height_m)} cm, same window")
     fig.suptitle("ZMP and CoG before the late touchdown, top view (paper Fig. 8)", fontsize=11)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
     return GlideFigure(path, n_glide, note, window)
 
 
 def plot_sweep_pitch(sweeps: Mapping[str, SweepResult], path: str | Path) -> None:
     """Largest |upper-body pitch| of each run against the platform height, per mode."""
-    fig, ax = plt.subplots(figsize=(8, 4.2))
+    fig = Figure(figsize=(8, 4.2))
+    ax = fig.subplots()
     for mode, sw in sweeps.items():
         h = [100 * r["height_m"] for r in sw.runs]
         p = [np.nan if r["max_abs_pitch_deg"] is None else r["max_abs_pitch_deg"]
@@ -348,6 +343,4 @@ def plot_sweep_pitch(sweeps: Mapping[str, SweepResult], path: str | Path) -> Non
     if sweeps:
         ax.legend(fontsize=8)
     ax.set_title("Height sweeps: largest upper-body pitch per run")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)

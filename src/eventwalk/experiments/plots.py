@@ -1,18 +1,15 @@
-"""Plots of walks (matplotlib, off-screen Agg backend)."""
+"""Plots of walks (matplotlib :class:`~matplotlib.figure.Figure` objects, saved without
+pyplot: the global backend is never switched, no display is needed)."""
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
 
-import matplotlib
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.axes import Axes  # noqa: E402
-
-from eventwalk.experiments.walk import PHASES, WalkLog, WalkResult  # noqa: E402
+from eventwalk.experiments.walk import PHASES, WalkLog, WalkResult
 
 PHASE_COLORS = {"DSP": "#dde8f5", "SSP": "#ffffff", "impact": "#f9d7a6", "glide": "#c8ecc0"}
 
@@ -35,7 +32,8 @@ def phase_bands(ax: Axes, log: WalkLog) -> None:
 def plot_walk(log: WalkLog, result: WalkResult, path: str | Path, title: str | None = None) -> None:
     """CoG, ZMP (reference and measured) and feet against time, and the inclination."""
     t = log.column("t")
-    fig, axes = plt.subplots(4, 1, figsize=(11, 11), sharex=True)
+    fig = Figure(figsize=(11, 11))
+    axes = fig.subplots(4, 1, sharex=True)
     for ax, axis in zip(axes[:2], ("x", "y"), strict=True):
         phase_bands(ax, log)
         ax.plot(t, log.column(f"foot_left_{axis}"), color="tab:blue", lw=0.8, alpha=0.6,
@@ -74,12 +72,10 @@ def plot_walk(log: WalkLog, result: WalkResult, path: str | Path, title: str | N
             f"max |pitch| {result.max_abs_pitch_deg:.2f} deg"
         )
     )
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    save(fig, path)
 
 
-def save(fig: Any, path: str | Path) -> None:
+def save(fig: Figure, path: str | Path) -> None:
+    """Lay out and write ``fig`` (the format from the file name's extension)."""
     fig.tight_layout()
     fig.savefig(path, dpi=110)
-    plt.close(fig)
