@@ -72,3 +72,27 @@ def test_bad_arguments(tmp_path: Path) -> None:
     with pytest.raises(ValueError, match="positive"):
         VideoRecorder(sim.model, tmp_path / "x.mp4", fps=0)
     assert np.isfinite(sim.time)
+
+
+def test_an_interrupted_walk_leaves_a_playable_video(tmp_path: Path) -> None:
+    from eventwalk.config import RunConfig
+    from eventwalk.experiments.walk import run_walk
+    from eventwalk.sim.terrain import flat
+
+    cycles = []
+
+    def interrupt(sim: Simulator) -> None:
+        cycles.append(sim.time)
+        if len(cycles) == 200:
+            raise KeyboardInterrupt
+
+    path = tmp_path / "walk.mp4"
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            run_walk(RunConfig(), flat(), video_path=path, observers=[interrupt])
+    except RenderUnavailable as e:
+        pytest.skip(str(e))
+    import imageio.v2 as imageio
+
+    reader = imageio.get_reader(str(path))
+    assert reader.count_frames() == 7  # 0.2 s at 30 fps: the first cycle, then 6 more

@@ -4,6 +4,10 @@
 mass from the front-right diagonal and writes H.264 MP4. Call :meth:`VideoRecorder.capture`
 every control cycle: it renders only when the next frame is due (``fps`` in simulated time).
 
+The file is finished by :meth:`VideoRecorder.close` (or leaving its ``with`` block), which
+:func:`~eventwalk.experiments.walk.run_walk` calls in a ``finally``: a walk that ends in an
+exception or Ctrl-C still leaves a playable MP4 of what was simulated.
+
 Rendering is headless: ``MUJOCO_GL`` defaults to ``egl`` (set here if the user did not set
 it; if ``mujoco`` was imported before with the default GLFW backend, the EGL context class is
 used for this renderer). Without the EGL libraries :class:`RenderUnavailable` says what to
@@ -126,17 +130,21 @@ class VideoRecorder(Closing):
         }
         import imageio.v2 as imageio
 
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._writer: Any = imageio.get_writer(
-            str(self.path),
-            format="FFMPEG",
-            fps=self.fps,
-            codec="libx264",
-            quality=7,
-            pixelformat="yuv420p",
-            macro_block_size=8,
-            ffmpeg_log_level="error",
-        )
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            self._writer: Any = imageio.get_writer(
+                str(self.path),
+                format="FFMPEG",
+                fps=self.fps,
+                codec="libx264",
+                quality=7,
+                pixelformat="yuv420p",
+                macro_block_size=8,
+                ffmpeg_log_level="error",
+            )
+        except BaseException:
+            self._renderer.close()  # no writer: free the GL context before raising
+            raise
         self._closed = False
 
     def capture(self, data: mujoco.MjData, force: bool = False) -> bool:
