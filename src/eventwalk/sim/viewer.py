@@ -19,11 +19,12 @@ Usage in a loop::
         while view.sync():       # paces to `speed` x real time, False once closed
             ...one control cycle...
 
-or, as a per-cycle callback that opens the view at its first call (``--view``)::
+or, as a per-cycle callback that opens the view at its first call (``--view [MODE]``)::
 
-    viewer = open_viewer()       # raises ViewerUnavailable at once if there is no display
+    viewer = open_viewer(mode)   # raises ViewerUnavailable at once if there is no display
     ...
     viewer(sim)                  # every control cycle; False once the window is closed
+    viewer.hold()                # after the walk: show its last state until closed
     viewer.close()
 """
 
@@ -156,6 +157,16 @@ class LiveView(Closing):
     def running(self) -> bool:
         return self._running
 
+    def wait_closed(self) -> None:
+        """Keep showing the current state (no pacing, at most 60 Hz) until the window is
+        closed or the web viewer stops; Ctrl-C ends the wait too."""
+        try:
+            while self._running:
+                time.sleep(1.0 / SYNC_HZ)
+                self._sync_now()
+        except KeyboardInterrupt:
+            pass
+
     def close(self) -> None:
         """Close the window or stop the web server (idempotent)."""
         if self._handle is not None:
@@ -197,6 +208,17 @@ class SimViewer:
             self.close()
             return False
         return True
+
+    @property
+    def is_open(self) -> bool:
+        """A view was opened and the user has not closed it."""
+        return not self._closed and self._view is not None and self._view.running
+
+    def hold(self) -> None:
+        """After the walk: keep the view open on its last state until the user closes it
+        (returns at once if it was never opened or is already closed)."""
+        if self._view is not None and not self._closed:
+            self._view.wait_closed()
 
     def close(self) -> None:
         """Close the view (idempotent)."""
