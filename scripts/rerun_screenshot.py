@@ -31,7 +31,8 @@ def main() -> None:
     beside = Path(sys.executable).parent / "rerun"  # the venv's viewer, also off PATH
     exe = str(beside) if beside.exists() else shutil.which("rerun")
     viewer = rr.Viewer.spawn(
-        headless=True, executable_path=exe, port=args.port, hide_welcome_screen=True, detach_process=False,
+        headless=True, executable_path=exe, port=args.port, hide_welcome_screen=True,
+        detach_process=False,
         extra_args=["--bind", "127.0.0.1", "--renderer", "vulkan", "--window-size", args.size],
     )
     try:

@@ -52,6 +52,21 @@ def _add_walk_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
 
 
+def _add_view_flags(p: argparse.ArgumentParser) -> None:
+    """``--view [native|web|auto]``, ``--rerun PATH.rrd``, ``--rerun-spawn``."""
+    p.add_argument(
+        "--view", nargs="?", const="auto", default=None, metavar="MODE",
+        help="watch the walk live: native (a window), web (MuJoCo's browser viewer on "
+        "localhost) or auto (native where there is a display; the default of a bare --view); "
+        "the view stays open after the walk until closed",
+    )  # fmt: skip
+    p.add_argument("--rerun", type=Path, default=None, metavar="PATH.rrd",
+                   help="write a Rerun recording (3-D robot and the log's series) here; "
+                   "needs pip install 'eventwalk[rerun]'")
+    p.add_argument("--rerun-spawn", action="store_true",
+                   help="stream the recording to a Rerun viewer started for it (needs a display)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="eventwalk", description=__doc__.splitlines()[0] if __doc__ else None)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -62,7 +77,7 @@ def build_parser() -> argparse.ArgumentParser:
     walk.add_argument("--log", type=Path, help="write the per-cycle time series (CSV) here")
     walk.add_argument("--plot", type=Path, help="write a PNG of the walk here")
     walk.add_argument("--video", type=Path, help="write an MP4 (off-screen rendering) here")
-    walk.add_argument("--view", action="store_true", help="MuJoCo's interactive viewer")
+    _add_view_flags(walk)
 
     model = sub.add_parser("model", help="write the generated MuJoCo model (MJCF)")
     model.add_argument("--out", type=Path, required=True, help="the MJCF file to write")
@@ -156,14 +171,8 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
     from eventwalk.experiments.walk import run_walk
 
-    viewer = None
-    if args.view:
-        from eventwalk.sim.viewer import ViewerUnavailable, open_viewer
-
-        try:
-            viewer = open_viewer()
-        except ViewerUnavailable as e:
-            raise UsageError(f"--view: {e}") from None
+    viewer = open_view(args.view)
+    recording = open_rerun(args.rerun, args.rerun_spawn, cfg, terrain)
     from eventwalk.sim.render import RenderUnavailable
 
     try:
@@ -175,9 +184,15 @@ def cmd_walk(args: argparse.Namespace) -> int:
             video_path=args.video,
             viewer=viewer,
             height_m=args.height or 0.0,
+            observers=[recording] if recording is not None else [],
         )
+        if recording is not None and log is not None:
+            recording.finish(log, result.events)
     except RenderUnavailable as e:
         raise UsageError(f"--video: {e}") from None
+    finally:
+        if recording is not None:
+            recording.close()
     out: dict[str, Any] = result.to_dict()
     if args.json is not None:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
@@ -197,9 +212,59 @@ def cmd_walk(args: argparse.Namespace) -> int:
     )
     if result.failure is not None:
         print(result.failure)
-        if result.failure.startswith("diverged"):
-            return 3
+    if viewer is not None:
+        if viewer.is_open:
+            print("eventwalk: the walk is over; close the viewer (or Ctrl-C) to exit",
+                  file=sys.stderr)
+        viewer.hold()
+        viewer.close()
+    if result.failure is not None and result.failure.startswith("diverged"):
+        return 3
     return 0
+
+
+def open_view(mode: str | None) -> Any:
+    """The ``--view`` callback (:class:`~eventwalk.sim.viewer.SimViewer`), or None."""
+    if mode is None:
+        return None
+    from eventwalk.sim.viewer import VIEW_MODES, ViewerUnavailable, open_viewer
+
+    if mode not in VIEW_MODES:
+        raise UsageError(f"--view {mode!r} is not one of {', '.join(VIEW_MODES)}")
+    try:
+        return open_viewer(mode)
+    except ViewerUnavailable as e:
+        raise UsageError(f"--view {mode}: {e}") from None
+
+
+def open_rerun(path: Path | None, spawn: bool, cfg: RunConfig, terrain: Any) -> Any:
+    """The ``--rerun``/``--rerun-spawn`` recorder
+    (:class:`~eventwalk.experiments.rerun_recording.RerunRecorder`), or None."""
+    if path is None and not spawn:
+        return None
+    flag = "--rerun" if path is not None else "--rerun-spawn"
+    if path is not None and path.suffix != ".rrd":
+        raise UsageError(f"--rerun {path}: expected a .rrd file name")
+    _check_writable("--rerun", path)
+    from eventwalk.experiments.rerun_recording import (
+        RerunRecorder,
+        RerunUnavailable,
+        import_rerun,
+        planned_footholds,
+    )
+    from eventwalk.robot.model import compile_model
+    from eventwalk.sim.viewer import has_display
+
+    try:
+        import_rerun()
+    except RerunUnavailable as e:
+        raise UsageError(f"{flag}: {e}") from None
+    if spawn and not has_display():
+        raise UsageError("--rerun-spawn: no display (DISPLAY/WAYLAND_DISPLAY unset); write "
+                         "the recording with --rerun PATH.rrd and open it where there is one")
+    model = compile_model(cfg.robot, terrain.boxes, cfg.sim.physics_dt)
+    footholds = planned_footholds(cfg.gait, terrain.start_height)
+    return RerunRecorder(model, cfg.robot, footholds, path=path, spawn=spawn)
 
 
 def cmd_model(args: argparse.Namespace) -> int:
@@ -208,7 +273,7 @@ def cmd_model(args: argparse.Namespace) -> int:
 
     _check_writable("--out", args.out)
     params = RobotParams()
-    args.out.write_text(build_mjcf(params))
+    args.out.write_text(with_stand_keyframe(build_mjcf(params)))
     info = describe(compile_model(params))
     print(f"wrote {args.out}")
     print(f"mass {info['total_mass_kg']:.1f} kg, height {info['height_m']:.2f} m, "
@@ -216,6 +281,33 @@ def cmd_model(args: argparse.Namespace) -> int:
     for j in info["joints"]:
         print(f"  {j['name']:<18} [{j['range_deg'][0]:7.1f}, {j['range_deg'][1]:7.1f}] deg")
     return 0
+
+
+def with_stand_keyframe(xml: str, cfg: RunConfig | None = None) -> str:
+    """The MJCF ``xml`` with a keyframe ``stand``: the walk's start pose (base, joints, the
+    servos' commands and motor states holding it), so a viewer opens the robot standing
+    (MuJoCo's simulate/viewer: load key 0)."""
+    import xml.etree.ElementTree as ET
+
+    from eventwalk.control.controller import WalkingController
+    from eventwalk.sim.simulator import Simulator
+
+    cfg = cfg or RunConfig()
+    sim = Simulator(cfg.robot, cfg.sim)
+    sim.reset(*WalkingController(cfg).initial_pose())
+    d = sim.data
+
+    def text(values: Any) -> str:
+        return " ".join(f"{float(v):.9g}" for v in values)
+
+    root = ET.fromstring(xml)
+    key = ET.SubElement(ET.SubElement(root, "keyframe"), "key", name="stand")
+    key.set("qpos", text(d.qpos))
+    key.set("ctrl", text(d.ctrl))
+    if len(d.act):
+        key.set("act", text(d.act))
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode")
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:

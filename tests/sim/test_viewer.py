@@ -64,3 +64,42 @@ def test_callback_opens_lazily_and_stops_when_closed(monkeypatch: pytest.MonkeyP
     assert isinstance(view, _FakeView)
     assert not cb(sim)  # the window was closed
     assert view.closed and not cb(sim) and view.syncs == 3
+
+
+class _FakeHandle:
+    """Stands in for the native viewer's handle: the user closes it after ``open_for`` syncs."""
+
+    def __init__(self, open_for: int) -> None:
+        self.syncs = 0
+        self.open_for = open_for
+        self.closed = False
+
+    def sync(self) -> None:
+        self.syncs += 1
+
+    def is_running(self) -> bool:
+        return self.syncs < self.open_for
+
+    def close(self) -> None:
+        self.closed = True
+
+
+def test_hold_keeps_the_window_until_the_user_closes_it(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(viewer, "has_display", lambda: True)
+    handle = _FakeHandle(open_for=5)
+    monkeypatch.setattr(viewer, "_launch_native", lambda model, data: handle)
+    monkeypatch.setattr(viewer, "SYNC_HZ", 1000.0)
+    cb = viewer.open_viewer("native", speed=0.0)
+    sim = make_sim()
+    assert cb(sim) and cb.is_open
+    cb.hold()  # returns once the (fake) user closed the window
+    assert handle.syncs == 5 and not cb.is_open
+    cb.close()
+    assert handle.closed
+
+
+def test_hold_without_an_open_view_returns_at_once() -> None:
+    cb = viewer.open_viewer("web")
+    cb.hold()  # never opened: nothing to wait for
+    cb.close()
+    cb.hold()

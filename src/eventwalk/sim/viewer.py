@@ -6,8 +6,12 @@ Two viewers of MuJoCo 4.x are supported:
   ``DISPLAY`` or ``WAYLAND_DISPLAY`` on Linux).
 * ``web``: MuJoCo Studio's ``WebViewer`` (:mod:`mujoco.studio.launch_web`), headless on this
   machine; it serves the scene over HTTP (first free port from 8080, printed on start) and
-  the browser renders it. It has no authentication: use it on localhost or through
+  the browser renders it. It listens on every network interface (MuJoCo Studio's choice)
+  and has no authentication: use it on a trusted network or a firewalled machine through
   ``ssh -L 8080:localhost:8080``.
+
+After the walk :meth:`SimViewer.hold` keeps the view on the last state until the user
+closes the window (web: stops with Ctrl-C).
 
 ``auto`` picks ``native`` when a display exists and otherwise raises
 :class:`ViewerUnavailable` with a one-line hint (``web`` mode, or an MP4 via
@@ -186,10 +190,9 @@ class SimViewer:
         if mode not in VIEW_MODES:
             raise ValueError(f"view mode {mode!r} is not one of {', '.join(VIEW_MODES)}")
         if mode in ("auto", "native") and not has_display():
-            hint = "'web'" if mode == "native" else "'web', then open the printed URL,"
             raise ViewerUnavailable(
-                f"no display (DISPLAY/WAYLAND_DISPLAY unset): use the browser viewer "
-                f"(view mode {hint}) or record an MP4 video"
+                "no display (DISPLAY/WAYLAND_DISPLAY unset): use the browser viewer "
+                "(view mode 'web', --view web, then open the printed URL) or record a video"
             )
         self.mode = mode
         self.speed = speed
