@@ -114,6 +114,10 @@ def test_csv_is_plain_and_complete(walk: tuple[WalkResult, WalkLog], tmp_path: P
     assert {r[col["event"]] for r in body} <= set(EVENT_KINDS)
     assert all(r[col["phase"]] in ("DSP", "SSP", "impact", "glide") for r in body)
     assert math.isclose(float(body[-1][col["t"]]), float(log.column("t")[-1]), rel_tol=1e-5)
+    # PlotJuggler-friendly: time first and strictly increasing, the first row complete
+    t = [float(r[0]) for r in body]
+    assert all(b > a for a, b in zip(t, t[1:], strict=False))
+    assert [n for n, v in zip(rows[0], body[0], strict=True) if v == ""] == ["event"]
     # an unloaded foot has no CoP: an empty field, never "nan"
     cops = [r[col["cop_left_x"]] for r in body]
     assert "" in cops and "nan" not in cops
