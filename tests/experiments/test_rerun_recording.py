@@ -91,3 +91,27 @@ def test_recording_file_is_complete(recording: tuple[Path, Path]) -> None:
     rrd, _ = recording
     store = RrdReader(rrd).store()  # reads the footer's manifest: a complete, closed file
     assert "/world/robot/upper_body" in store.summary()
+
+
+def test_spawn_streams_to_a_viewer_and_the_file(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    rr = pytest.importorskip("rerun")
+    from eventwalk.config import RunConfig
+    from eventwalk.experiments.rerun_recording import RerunRecorder
+    from eventwalk.robot.model import compile_model
+
+    calls: dict[str, object] = {}
+    monkeypatch.setattr(rr.RecordingStream, "spawn",
+                        lambda self, **kw: calls.setdefault("spawn", kw))
+    monkeypatch.setattr(rr.RecordingStream, "set_sinks",
+                        lambda self, *sinks, **kw: calls.setdefault("sinks", sinks))
+    cfg = RunConfig()
+    with RerunRecorder(compile_model(cfg.robot), cfg.robot, path=tmp_path / "x.rrd",
+                       spawn=True):
+        pass
+    assert calls["spawn"] == {"connect": False}
+    kinds = sorted(type(s).__name__ for s in calls["sinks"])  # type: ignore[attr-defined]
+    assert kinds == ["FileSink", "GrpcSink"]
+    with pytest.raises(ValueError, match="path, spawn"):
+        RerunRecorder(compile_model(cfg.robot), cfg.robot)
