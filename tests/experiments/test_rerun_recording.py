@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from eventwalk.experiments.rerun_recording import series_entity, series_groups
+from eventwalk.experiments.rerun_layout import series_entity, series_groups
 from eventwalk.experiments.walk_log import LOG_COLUMNS
 from eventwalk.robot.params import JOINT_NAMES
 

@@ -13,9 +13,9 @@ Everything is on one timeline, ``sim_time`` (simulated seconds):
 * ``world/zmp/{reference,measured}``, ``world/cog/{reference,estimate,true}``: the whole
   trajectories as lines, and the current point at each frame.
 * ``series/...``: every column of the per-cycle log
-  (:mod:`~eventwalk.experiments.walk_log`) as a time series at 1 kHz, grouped into plots by
-  :func:`series_entity` (``series/zmp``, ``series/cog``, ``series/force``,
-  ``series/joints/<joint>`` with ``q_des`` and ``q``, ``series/torque``, ...);
+  (:mod:`~eventwalk.experiments.walk_log`) as a time series at 1 kHz, grouped into plots
+  by :mod:`~eventwalk.experiments.rerun_layout` (``series/zmp``, ``series/cog``,
+  ``series/force``, ``series/joints/<joint>`` with ``q_des`` and ``q``, ``series/torque``);
   ``events/touchdown``: one text line per touchdown, ``events/phase`` at each phase change.
 
 The recorder is a per-cycle observer of :func:`~eventwalk.experiments.walk.run_walk`; the
@@ -35,10 +35,11 @@ import numpy as np
 
 from eventwalk.closing import Closing
 from eventwalk.config import GaitConfig
-from eventwalk.experiments.walk_log import LOG_COLUMNS, PHASES, WalkLog
+from eventwalk.experiments.rerun_layout import blueprint, series_groups
+from eventwalk.experiments.walk_log import PHASES, WalkLog
 from eventwalk.planning.footsteps import Footstep, plan_straight
 from eventwalk.records import FloatArray
-from eventwalk.robot.params import JOINT_NAMES, RobotParams
+from eventwalk.robot.params import RobotParams
 
 if TYPE_CHECKING:
     from eventwalk.sim.simulator import Simulator
@@ -67,36 +68,6 @@ def import_rerun() -> Any:
     return rerun
 
 
-def series_entity(column: str) -> str:
-    """The entity of a log column's time series: one plot per entity, the columns of an
-    entity its named lines (a joint's ``q_des`` and ``q``; all joint torques; the ZMP...)."""
-    for prefix in ("q_des_", "q_"):
-        joint = column[len(prefix):]
-        if column.startswith(prefix) and joint in JOINT_NAMES:
-            return f"series/joints/{joint}"
-    if column.startswith("tau_") and column[4:] in JOINT_NAMES:
-        return "series/torque"
-    for start, group in (("zmp", "zmp"), ("cog", "cog"), ("true_com", "cog"), ("cop", "cop"),
-                         ("foot", "feet")):
-        if column.startswith(start):
-            return f"series/{group}"
-    if column.endswith("_fz"):
-        return "series/force"
-    if column.endswith("_contact"):
-        return "series/contact"
-    if column.endswith("_deg"):
-        return "series/inclination"
-    return "series/state"
-
-
-def series_groups() -> dict[str, list[str]]:
-    """Entity -> the log columns it plots (every column but ``t``, once)."""
-    groups: dict[str, list[str]] = {}
-    for name in LOG_COLUMNS[1:]:
-        groups.setdefault(series_entity(name), []).append(name)
-    return groups
-
-
 def _xyzw(wxyz: FloatArray) -> FloatArray:
     """MuJoCo's ``(w, x, y, z)`` quaternions (last axis) as Rerun's ``(x, y, z, w)``."""
     return np.concatenate([wxyz[..., 1:], wxyz[..., :1]], axis=-1)
@@ -122,25 +93,6 @@ def _geom_shape(rr: Any, model: mujoco.MjModel, g: int) -> Any | None:
     if kind == _G.mjGEOM_SPHERE:
         return rr.Ellipsoids3D(radii=[size[0]], colors=[color], fill_mode="solid")
     return None
-
-
-def blueprint(rr: Any) -> Any:
-    """The default layout: the 3-D scene beside ZMP, CoG, foot forces and inclination."""
-    import rerun.blueprint as rrb
-
-    plots = [rrb.TimeSeriesView(origin=f"series/{g}", name=name) for g, name in (
-        ("zmp", "ZMP"), ("cog", "CoG"), ("force", "foot forces"), ("inclination", "upper body"),
-    )]  # fmt: skip
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Spatial3DView(origin="world", name="robot", eye_controls=rrb.EyeControls3D(
-                position=(1.8, -2.6, 1.5), look_target=(0.3, 0.0, 0.6), eye_up=(0, 0, 1),
-                tracking_entity="world/robot/upper_body")),
-            rrb.Vertical(*plots),
-            column_shares=[3, 2],
-        ),
-        collapse_panels=True,
-    )
 
 
 class RerunRecorder(Closing):
@@ -187,7 +139,7 @@ class RerunRecorder(Closing):
             rec.set_sinks(*sinks)
         else:
             rec.save(str(path))
-        rec.send_blueprint(blueprint(rr))
+        rec.send_blueprint(blueprint())
         self._closed = False
         rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
         self._log_robot_geoms()

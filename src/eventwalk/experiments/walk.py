@@ -30,6 +30,7 @@ from eventwalk.sim.terrain import Terrain
 
 __all__ = ["LOG_COLUMNS", "PHASES", "WalkLog", "WalkResult", "run_walk", "zmp_metrics"]
 
+
 @dataclass
 class WalkResult:
     """The outcome of one walk (the ``--json`` object; keys are a stable interface)."""
