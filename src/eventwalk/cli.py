@@ -56,9 +56,9 @@ def _add_view_flags(p: argparse.ArgumentParser) -> None:
     """``--view [native|web|auto]``, ``--rerun PATH.rrd``, ``--rerun-spawn``."""
     p.add_argument(
         "--view", nargs="?", const="auto", default=None, metavar="MODE",
-        help="watch the walk live: native (a window), web (MuJoCo's browser viewer on "
-        "localhost) or auto (native where there is a display; the default of a bare --view); "
-        "the view stays open after the walk until closed",
+        help="watch the walk live: native (a window), web (MuJoCo's browser viewer: open the "
+        "printed URL) or auto (native where there is a display; the default of a bare "
+        "--view); the view stays open after the walk until closed",
     )  # fmt: skip
     p.add_argument("--rerun", type=Path, default=None, metavar="PATH.rrd",
                    help="write a Rerun recording (3-D robot and the log's series) here; "
