@@ -103,7 +103,7 @@ def test_standing_stream_gives_finite_commands_near_the_initial_pose() -> None:
     # the commanded ground points are the plan's plus the stabilizer's small offsets
     assert abs(tel.foot_ref_left[2]) < 0.01 and abs(tel.foot_ref_right[2]) < 0.01
     # the kinematics from the supporting feet puts the feet on the ground
-    assert tel.foot_left[2] == pytest.approx(0.0, abs=1e-6)
+    assert tel.ankle_left[2] == pytest.approx(ctl.robot.ankle_height, abs=1e-6)
 
 
 def test_same_stream_same_commands() -> None:

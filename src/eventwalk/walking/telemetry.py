@@ -28,8 +28,8 @@ class Telemetry(NamedTuple):
         cop_left, cop_right: each foot's measured centre of pressure (x, y; NaN unloaded).
         foot_ref_left, foot_ref_right: the commanded ground points under the ankles, the
             stabilizer's vertical offsets included (x, y, z).
-        foot_left, foot_right: the ground points under the ankles by the kinematics from
-            the supporting foot (x, y, z).
+        ankle_left, ankle_right: the ankle points by the kinematics from the supporting
+            foot (x, y, z).
     """
 
     t: float
@@ -50,5 +50,5 @@ class Telemetry(NamedTuple):
     cop_right: XY
     foot_ref_left: Vec3
     foot_ref_right: Vec3
-    foot_left: Vec3
-    foot_right: Vec3
+    ankle_left: Vec3
+    ankle_right: Vec3
