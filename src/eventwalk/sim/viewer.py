@@ -6,8 +6,12 @@ Two viewers of MuJoCo 4.x are supported:
   ``DISPLAY`` or ``WAYLAND_DISPLAY`` on Linux).
 * ``web``: MuJoCo Studio's ``WebViewer`` (:mod:`mujoco.studio.launch_web`), headless on this
   machine; it serves the scene over HTTP (first free port from 8080, printed on start) and
-  the browser renders it. It has no authentication: use it on localhost or through
+  the browser renders it. It listens on every network interface (MuJoCo Studio's choice)
+  and has no authentication: use it on a trusted network or a firewalled machine through
   ``ssh -L 8080:localhost:8080``.
+
+After the walk :meth:`SimViewer.hold` keeps the view on the last state until the user
+closes the window (web: stops with Ctrl-C).
 
 ``auto`` picks ``native`` when a display exists and otherwise raises
 :class:`ViewerUnavailable` with a one-line hint (``web`` mode, or an MP4 via
@@ -19,11 +23,12 @@ Usage in a loop::
         while view.sync():       # paces to `speed` x real time, False once closed
             ...one control cycle...
 
-or, as a per-cycle callback that opens the view at its first call (``--view``)::
+or, as a per-cycle callback that opens the view at its first call (``--view [MODE]``)::
 
-    viewer = open_viewer()       # raises ViewerUnavailable at once if there is no display
+    viewer = open_viewer(mode)   # raises ViewerUnavailable at once if there is no display
     ...
     viewer(sim)                  # every control cycle; False once the window is closed
+    viewer.hold()                # after the walk: show its last state until closed
     viewer.close()
 """
 
@@ -156,6 +161,16 @@ class LiveView(Closing):
     def running(self) -> bool:
         return self._running
 
+    def wait_closed(self) -> None:
+        """Keep showing the current state (no pacing, at most 60 Hz) until the window is
+        closed or the web viewer stops; Ctrl-C ends the wait too."""
+        try:
+            while self._running:
+                time.sleep(1.0 / SYNC_HZ)
+                self._sync_now()
+        except KeyboardInterrupt:
+            pass
+
     def close(self) -> None:
         """Close the window or stop the web server (idempotent)."""
         if self._handle is not None:
@@ -175,10 +190,9 @@ class SimViewer:
         if mode not in VIEW_MODES:
             raise ValueError(f"view mode {mode!r} is not one of {', '.join(VIEW_MODES)}")
         if mode in ("auto", "native") and not has_display():
-            hint = "'web'" if mode == "native" else "'web', then open the printed URL,"
             raise ViewerUnavailable(
-                f"no display (DISPLAY/WAYLAND_DISPLAY unset): use the browser viewer "
-                f"(view mode {hint}) or record an MP4 video"
+                "no display (DISPLAY/WAYLAND_DISPLAY unset): use the browser viewer "
+                "(view mode 'web', --view web, then open the printed URL) or record a video"
             )
         self.mode = mode
         self.speed = speed
@@ -197,6 +211,17 @@ class SimViewer:
             self.close()
             return False
         return True
+
+    @property
+    def is_open(self) -> bool:
+        """A view was opened and the user has not closed it."""
+        return not self._closed and self._view is not None and self._view.running
+
+    def hold(self) -> None:
+        """After the walk: keep the view open on its last state until the user closes it
+        (returns at once if it was never opened or is already closed)."""
+        if self._view is not None and not self._closed:
+            self._view.wait_closed()
 
     def close(self) -> None:
         """Close the view (idempotent)."""

@@ -468,11 +468,10 @@ class WalkingController:
     ) -> Telemetry:
         zr = cmd.zmp.tolist()
         fl, fr = cmd.foot_left.tolist(), cmd.foot_right.tolist()
-        fb = self._feedback.feet_measured
         return Telemetry(
             est.t, cmd.phase, cmd.step, (zr[0], zr[1]), est.zmp, com.model_com, est.com,
             est.pitch_deg, est.roll_deg, contact.state[LEFT], contact.state[RIGHT],
             est.fz_left, est.fz_right, limited, est.cop_left, est.cop_right,
             (fl[0], fl[1], fl[2] + offsets.left.dz), (fr[0], fr[1], fr[2] + offsets.right.dz),
-            fb[LEFT], fb[RIGHT],
+            est.ankle_left, est.ankle_right,
         )  # fmt: skip
