@@ -63,6 +63,7 @@ def build_parser() -> argparse.ArgumentParser:
     walk.add_argument("--plot", type=Path, help="write a PNG of the walk here")
     walk.add_argument("--video", type=Path, help="write an MP4 (off-screen rendering) here")
     walk.add_argument("--view", action="store_true", help="MuJoCo's interactive viewer")
+    _add_paper_flag(walk)
 
     model = sub.add_parser("model", help="write the generated MuJoCo model (MJCF)")
     model.add_argument("--out", type=Path, required=True, help="the MJCF file to write")
@@ -80,6 +81,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="results store (default <out>/sweeps.sqlite)")
     sweep.add_argument("--json", type=Path, help="write the sweep result here")
     sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+    _add_paper_flag(sweep)
+    _add_bench_parser(sub)
 
     rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
     rep.add_argument("--out", type=Path, required=True, help="output folder (report.md)")
@@ -151,6 +154,13 @@ def cmd_walk(args: argparse.Namespace) -> int:
         terrain = parse_terrain(args.terrain, args.height)
     except (TerrainError, ConfigError) as e:
         raise UsageError(str(e)) from None
+    plant = None
+    if terrain.course is not None:
+        cfg, plant, args.seed = _course_walk(args, terrain)
+    elif args.paper:
+        from eventwalk.paper import paper_config
+
+        cfg = paper_config(cfg)
     for flag in ("json", "log", "plot", "video"):
         _check_writable(f"--{flag}", getattr(args, flag))
 
@@ -175,6 +185,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
             video_path=args.video,
             viewer=viewer,
             height_m=args.height or 0.0,
+            plant=plant,
         )
     except RenderUnavailable as e:
         raise UsageError(f"--video: {e}") from None
@@ -249,12 +260,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         executor = make_executor(args.executor, workers, args.address)
     except ConfigError as e:
         raise UsageError(str(e)) from None
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
+    from eventwalk.paper import paper_config
+
+    base = paper_config(PLATFORM_CONFIG) if args.paper else PLATFORM_CONFIG
     progress = SweepProgressPrinter(sys.stderr)
     try:
         with RunStore(db) as store:
             results, _ = sweep_modes(
                 modes, args.start, args.increment, args.stop, executor=executor, store=store,
-                seed=args.seed, progress=progress,
+                base=base, seed=args.seed, progress=progress,
             )
     except KeyboardInterrupt:
         progress.finish()
@@ -304,6 +319,154 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     return 0
 
 
+# -- bench ------------------------------------------------------------------------------------
+
+
+def _add_paper_flag(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--paper", action="store_true",
+                   help="the paper's controller: every response beyond it off "
+                   "(eventwalk.paper.BEYOND_PAPER; empty today)")
+
+
+def _add_bench_parser(sub: Any) -> None:
+    from eventwalk.courses import FAMILIES
+    from eventwalk.experiments.bench import MAX_COURSES, MAX_SEED
+
+    b = sub.add_parser("bench", help="success rates on seeded blind courses (issue 9)")
+    b.add_argument("--family", nargs="+", default=None, metavar="F",
+                   help=f"course families (default all): {', '.join(FAMILIES)}")
+    b.add_argument("--courses", type=int, default=40,
+                   help=f"courses per family, 1..{MAX_COURSES} (default 40)")
+    b.add_argument("--mode", nargs="+", default=None, metavar="M",
+                   help=f"control modes (default all): {', '.join(MODES)}")
+    b.add_argument("--seed", type=int, default=0, help=f"benchmark seed, 0..{MAX_SEED}")
+    _add_pool_flags(b)
+    b.add_argument("--db", type=Path, default=None,
+                   help="results store (default <out>/bench.sqlite)")
+    b.add_argument("--out", type=Path, default=Path("out/bench"),
+                   help="output folder: bench.md, bench.json, bench.png (default out/bench)")
+    b.add_argument("--json", type=Path, help="write the summary object here too")
+    _add_paper_flag(b)
+    b.add_argument("--export", nargs=3, metavar=("FAMILY", "SEED", "PATH.toml"),
+                   help="write course SEED of FAMILY as a terrain file and exit")
+
+
+def _course_walk(args: argparse.Namespace, terrain: Any) -> tuple[RunConfig, Any, int]:
+    """``walk --terrain COURSE.toml``: the gait, plant and noise seed of its [course]."""
+    from eventwalk.experiments.bench import course_setup
+
+    defaults = {"steps": GaitConfig.n_steps, "step_length": GaitConfig.step_length,
+                "step_time": GaitConfig.step_time, "seed": 0}
+    for name, default in defaults.items():
+        if getattr(args, name) != default:
+            raise UsageError(
+                f"--{name.replace('_', '-')} does not apply to {args.terrain}: its [course] "
+                "table sets the gait and the noise seed"
+            )
+    try:
+        return course_setup(terrain, args.mode, args.paper)
+    except ConfigError as e:
+        raise UsageError(f"{args.terrain}: {e}") from None
+
+
+def _bench_export(args: argparse.Namespace) -> int:
+    from eventwalk.courses import FAMILIES, generate
+    from eventwalk.sim.terrain import to_toml
+
+    family, seed_text, path_text = args.export
+    if family not in FAMILIES:
+        raise UsageError(f"--export FAMILY {family!r} is not one of {', '.join(FAMILIES)}")
+    try:
+        seed = int(seed_text)
+    except ValueError:
+        raise UsageError(f"--export SEED must be an integer >= 0, got {seed_text!r}") from None
+    if seed < 0:
+        raise UsageError(f"--export SEED {seed} is out of range [0, 2**63)")
+    path = Path(path_text)
+    if path.suffix.lower() != ".toml":
+        raise UsageError(f"--export PATH {path} must end in .toml")
+    if path.exists():
+        raise UsageError(f"--export PATH {path} exists (never overwritten): choose another")
+    _check_writable("--export PATH", path)
+    path.write_text(to_toml(generate(family, seed)))
+    print(f"wrote {path}; replay: eventwalk walk --terrain {path} --mode MODE "
+          f"(the [course] table sets the gait, the noise seed, friction and mass error)")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    if args.export is not None:
+        return _bench_export(args)
+    import time
+
+    from eventwalk.courses import FAMILIES
+    from eventwalk.experiments.bench import MAX_COURSES, MAX_SEED, run_bench
+    from eventwalk.experiments.executors import EXECUTORS, make_executor
+    from eventwalk.experiments.reproduce import SweepProgressPrinter
+    from eventwalk.experiments.store import RunStore
+
+    families = list(args.family) if args.family else list(FAMILIES)
+    for f in families:
+        if f not in FAMILIES:
+            raise UsageError(f"--family {f!r} is not one of {', '.join(FAMILIES)}")
+    modes = list(args.mode) if args.mode else list(MODES)
+    for m in modes:
+        if m not in MODES:
+            raise UsageError(f"--mode {m!r} is not one of {', '.join(MODES)}")
+    if len(set(families)) < len(families) or len(set(modes)) < len(modes):
+        raise UsageError("--family and --mode take each value once")
+    if not 1 <= args.courses <= MAX_COURSES:
+        raise UsageError(f"--courses {args.courses} is out of range [1, {MAX_COURSES}]")
+    if not 0 <= args.seed <= MAX_SEED:
+        raise UsageError(f"--seed {args.seed} is out of range [0, {MAX_SEED}]")
+    workers = _workers(args)
+    if args.executor not in EXECUTORS:
+        raise UsageError(f"--executor {args.executor!r} is not one of {', '.join(EXECUTORS)}")
+    if args.address is not None and args.executor != "ray":
+        raise UsageError("--address applies to --executor ray only")
+    if args.out.exists() and not args.out.is_dir():
+        raise UsageError(f"--out {args.out} is a file, expected a folder")
+    db = args.db if args.db is not None else args.out / "bench.sqlite"
+    if db.is_dir():
+        raise UsageError(f"--db {db} is a folder, expected a file")
+    _check_writable("--json", args.json)
+    if args.json is not None and args.json.resolve() == db.resolve():
+        raise UsageError(f"--json {args.json} is the results store --db")
+    try:
+        executor = make_executor(args.executor, workers, args.address)
+    except ConfigError as e:
+        raise UsageError(str(e)) from None
+    progress = SweepProgressPrinter(sys.stderr)
+    t0 = time.perf_counter()
+    try:
+        with RunStore(db) as store:
+            runs = run_bench(families, args.courses, modes, args.seed, paper=args.paper,
+                             executor=executor, store=store, progress=progress)
+    except KeyboardInterrupt:
+        progress.finish()
+        print(f"eventwalk: interrupted; the finished runs are stored in {db} (a rerun "
+              "resumes)", file=sys.stderr)
+        return 130
+    finally:
+        executor.close()
+    progress.finish()
+    wall = time.perf_counter() - t0
+    from eventwalk.experiments.bench_report import write_outputs
+
+    command = " ".join(["eventwalk", "bench", "--family", *families, "--courses",
+                        str(args.courses), "--mode", *modes, "--seed", str(args.seed),
+                        "--workers", str(workers)] + (["--paper"] if args.paper else []))
+    doc = write_outputs(runs, args.out, wall, command)
+    if args.json is not None:
+        args.json.write_text(json.dumps(doc, indent=2) + "\n")
+    for f, by_mode in doc["families"].items():
+        rates = "  ".join(f"{m} {s['succeeded']}/{s['courses']}" for m, s in by_mode.items())
+        print(f"{f:<14} {rates}")
+    print(f"wrote {args.out / 'bench.md'} ({wall:.1f} s; {runs.n_computed} runs computed, "
+          f"{runs.n_cached} from the store)")
+    return 0
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
@@ -316,6 +479,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return cmd_sweep(args)
         if args.command == "reproduce":
             return cmd_reproduce(args)
+        if args.command == "bench":
+            return cmd_bench(args)
         raise UsageError(f"unknown command {args.command}")
     except UsageError as e:
         print(f"eventwalk: error: {e}", file=sys.stderr)

@@ -24,6 +24,7 @@ import numpy as np
 from eventwalk.config import RunConfig
 from eventwalk.control.controller import WalkingController
 from eventwalk.records import FloatArray
+from eventwalk.robot.params import RobotParams
 from eventwalk.sim.simulator import Simulator
 from eventwalk.sim.terrain import Terrain
 
@@ -196,10 +197,17 @@ def run_walk(
     video_path: str | Path | None = None,
     viewer: Any = None,
     height_m: float = 0.0,
+    plant: RobotParams | None = None,
 ) -> tuple[WalkResult, WalkLog | None]:
-    """Simulate one walk. Returns the result and (with ``keep_log``) the per-cycle log."""
+    """Simulate one walk. Returns the result and (with ``keep_log``) the per-cycle log.
+
+    ``plant`` is the simulated robot's parameter set when it differs from the one the
+    controller is built with (``cfg.robot``), e.g. a mass the controller is not told.
+    """
     cfg.validate()
-    sim = Simulator(cfg.robot, cfg.sim, terrain.boxes, seed=seed)
+    if plant is not None:
+        plant.validate()
+    sim = Simulator(cfg.robot if plant is None else plant, cfg.sim, terrain.boxes, seed=seed)
     ctl = WalkingController(cfg, ground_z=terrain.start_height)
     base_pos, base_quat, q0 = ctl.initial_pose()
     sim.reset(base_pos, base_quat, q0)

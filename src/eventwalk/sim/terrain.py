@@ -32,6 +32,9 @@ Terrain files (TOML, see :func:`load_toml`)::
     min = [-1.0, -0.6, 0.0]     # one corner [m]
     max = [1.05, 0.6, 0.05]     # the opposite corner [m]
     friction = 1.0              # optional, in (0, 5]
+
+An optional ``[course]`` table carries a benchmark course's gait and nuisances
+(:mod:`eventwalk.sim.course_table`); :func:`to_toml` writes a terrain with it.
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ from typing import Any
 
 from eventwalk.config import ConfigError
 from eventwalk.robot.params import RobotParams
+from eventwalk.sim.course_table import CourseTable, parse_course_table
 from eventwalk.sim.terrain_types import Box
 
 _ROBOT = RobotParams()
@@ -73,7 +77,7 @@ MAX_BOX_SIZE = 100.0
 MAX_FRICTION = 5.0
 """Largest friction coefficient accepted from a terrain file."""
 
-_TOP_KEYS = ("box", "name")
+_TOP_KEYS = ("box", "name", "course")
 _BOX_KEYS = ("min", "max", "friction")
 _AXES = "xyz"
 
@@ -99,6 +103,8 @@ class Terrain:
 
     name: str
     boxes: tuple[Box, ...] = ()
+    course: CourseTable | None = None
+    """The gait and nuisances of a benchmark course (``None``: a plain terrain)."""
     start_height: float = field(init=False)
     """The highest surface at ``x = 0, y = 0`` (where the robot starts) [m]."""
 
@@ -302,7 +308,29 @@ def load_toml(path: str | Path) -> Terrain:
     if not raw_boxes:
         raise TerrainError(f"{head}: no boxes (add at least one [[box]] table)")
     boxes = tuple(_parse_box(f"{head}: box {i}", b) for i, b in enumerate(raw_boxes, start=1))
-    return Terrain(name, boxes)
+    course = None
+    if "course" in doc:
+        try:
+            course = parse_course_table(f"{head}: [course]", doc["course"])
+        except ConfigError as e:
+            raise TerrainError(str(e)) from None
+    return Terrain(name, boxes, course)
+
+
+def to_toml(terrain: Terrain) -> str:
+    """``terrain`` as terrain-file text (:func:`load_toml` reads it back to equal boxes)."""
+    out = [f"name = {json.dumps(terrain.name)}", ""]
+    if terrain.course is not None:
+        out += [terrain.course.to_toml()]
+    for b in terrain.boxes:
+        out += [
+            "[[box]]",
+            f"min = [{', '.join(repr(float(v)) for v in b.min)}]",
+            f"max = [{', '.join(repr(float(v)) for v in b.max)}]",
+            f"friction = {float(b.friction)!r}",
+            "",
+        ]
+    return "\n".join(out)
 
 
 def parse_terrain(spec: str, height: float | None = None) -> Terrain:
