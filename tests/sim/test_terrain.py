@@ -19,6 +19,7 @@ from eventwalk.sim.terrain import (
     parse_terrain,
     platform,
     surface_height,
+    to_toml,
 )
 from eventwalk.sim.terrain_types import Box
 
@@ -268,3 +269,30 @@ def test_parse_terrain_errors(spec: str, height: float | None, msg: str) -> None
     with pytest.raises(TerrainError) as info:
         parse_terrain(spec, height)
     assert msg in str(info.value)
+
+
+def test_to_toml_round_trip_with_a_course_table(tmp_path: Path) -> None:
+    from eventwalk.courses import generate
+
+    for family in ("drop", "rough", "diagonal"):
+        t = generate(family, 11)
+        path = tmp_path / f"{family}.toml"
+        path.write_text(to_toml(t))
+        back = load_toml(path)
+        assert back == t  # boxes to the last bit, the name and the [course] table
+        assert back.digest() == t.digest()
+    plain = platform(0.05)
+    path = tmp_path / "plain.toml"
+    path.write_text(to_toml(plain))
+    assert load_toml(path) == plain and load_toml(path).course is None
+
+
+def test_a_bad_course_table_is_one_line(tmp_path: Path) -> None:
+    from eventwalk.courses import generate
+
+    text = to_toml(generate("drop", 1)).replace("friction = ", "friction = -", 1)
+    path = write(tmp_path, text)
+    with pytest.raises(TerrainError) as info:
+        load_toml(path)
+    msg = str(info.value)
+    assert "\n" not in msg and "[course]: 'friction' = -" in msg and "[0.05, 3]" in msg

@@ -129,7 +129,7 @@ class CourseFamily(ABC):
 
     def generate(self, seed: int) -> Terrain:
         """Course ``seed`` of this family: a terrain with its :class:`CourseTable`."""
-        rng = course_rng(self.name, seed)
+        rng = course_rng(self.name, seed, GENERATOR_VERSION)
         draw = Draw.sample(rng)
         geo = self.build(rng, draw)
         n_steps = steps_to_cross(draw.step_length, geo.x_end)
