@@ -36,3 +36,30 @@ def test_box_rejects_bad_values(
 ) -> None:
     with pytest.raises(ValueError, match=match):
         Box(lo, hi, friction)
+
+
+def test_turned_box_covers_its_rotated_footprint() -> None:
+    b = Box((-1.0, -0.1, 0.0), (1.0, 0.1, 0.05), yaw_deg=90.0)  # now 0.2 long, 2 wide in x/y
+    assert b.covers(0.0, 0.9) and b.covers(0.09, -0.9)
+    assert not b.covers(0.9, 0.0) and not b.covers(0.11, 0.0)
+    c = Box((0.0, 0.0, 0.0), (2.0, 1.0, 0.1), yaw_deg=30.0)  # centre (1, 0.5)
+    # the corner (2, 1) turned by 30 deg about the centre: (1.6160, 1.4330), just inside
+    assert c.covers(1.6160, 1.4329) and not c.covers(1.6160, 1.4340)
+    assert not c.covers(2.0, 0.0)  # an unturned corner, now outside
+    flat = Box((0.0, 0.0, 0.0), (2.0, 1.0, 0.1))
+    assert flat.covers(2.0, 1.0) and not flat.covers(2.0 + 1e-12, 1.0)  # edges included
+    with pytest.raises(ValueError, match="yaw_deg must be in"):
+        Box((0, 0, 0), (1, 1, 1), yaw_deg=-90.0)
+
+
+def test_turned_box_in_the_model() -> None:
+    import mujoco
+
+    from eventwalk.robot.model import compile_model
+    from eventwalk.robot.params import RobotParams
+
+    m = compile_model(RobotParams(), (Box((1.0, -0.5, 0.0), (2.0, 0.5, 0.05), yaw_deg=30.0),))
+    g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "terrain_0")
+    half = np.radians(15.0)
+    assert np.allclose(m.geom_quat[g], [np.cos(half), 0.0, 0.0, np.sin(half)], atol=1e-7)
+    assert np.allclose(m.geom_pos[g], [1.5, 0.0, 0.025])

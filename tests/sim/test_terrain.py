@@ -207,6 +207,8 @@ BAD_FILES = [
     (one_box(min="[-1, -0.6, 0]", max="[1, 0.6, 120]"), ["size in z (120 m)"]),
     (one_box(min="[5000, 0, 0]", max="[5001, 1, 1]"), ["more than 1000 m from the origin"]),
     (b"\xff\xfe[[box]]", ["not UTF-8"]),
+    (one_box(yaw_deg="-90"), ["box 1: 'yaw_deg' = -90 is out of range (-90, 90]"]),
+    (one_box(yaw_deg='"x"'), ["box 1: 'yaw_deg' must be a number, got 'x'"]),
 ]
 
 
@@ -281,6 +283,11 @@ def test_to_toml_round_trip_with_a_course_table(tmp_path: Path) -> None:
         back = load_toml(path)
         assert back == t  # boxes to the last bit, the name and the [course] table
         assert back.digest() == t.digest()
+    turned = Terrain("t", (Box((0.0, -1.0, 0.0), (1.0, 1.0, 0.05), yaw_deg=20.0),))
+    path = tmp_path / "turned.toml"
+    path.write_text(to_toml(turned))
+    assert load_toml(path) == turned and "yaw_deg = 20.0" in path.read_text()
+    assert "yaw_deg" not in to_toml(platform(0.05))  # unturned boxes: files and digests as before
     plain = platform(0.05)
     path = tmp_path / "plain.toml"
     path.write_text(to_toml(plain))

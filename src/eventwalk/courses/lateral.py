@@ -5,11 +5,12 @@
   drawn) at ``x_e``, the other ``d ~ U(0.1, 0.6)`` m later, so the ground ends under one
   foot first, then under both.
 * ``diagonal``: a platform of height ``h ~ U(2, 6)`` cm ending at the straight edge
-  ``x(y) = x_e + y tan(s theta)``, ``theta ~ U(10, 40)`` deg, ``s = +-1`` drawn: the edge is
-  turned by ``theta`` from square to the walking direction. The terrain's boxes are
-  axis-aligned, so the edge is made of strips of width ``w = 1 cm`` across ``y`` in
-  ``[-0.4, 0.4]``, strip ``i`` ending at the edge's ``x`` at its centre line: a staircase
-  within ``w tan(theta) / 2 <= 4.2 mm`` of the straight edge.
+  ``x(y) = x_e + y tan(phi)``, ``phi = s theta``, ``theta ~ U(10, 40)`` deg, ``s = +-1``
+  drawn: the edge is turned by ``theta`` from square to the walking direction. The
+  platform is one box turned by ``yaw = -phi`` about the vertical (its front face is the
+  edge; its outward normal ``n = (cos phi, -sin phi)``): centre
+  ``c = (x_e, 0) - n l / 2`` with length ``l = x_e cos(theta) + 1.5`` m (the start lies
+  1.5 m in front of its back face) and half width ``x_e sin(theta) + 0.6`` m.
 
 The difficulty is ``h``.
 """
@@ -21,11 +22,12 @@ import math
 import numpy as np
 
 from eventwalk.courses.base import BACK, HALF_WIDTH, CourseFamily, Draw, Geometry
+from eventwalk.sim.terrain_types import Box
 
 SPLIT_LEAD = (0.1, 0.6)
 ANGLE_DEG = (10.0, 40.0)
-STRIP_WIDTH = 0.01
-STRIP_HALF_SPAN = 0.4
+PLATFORM_BEHIND = 1.5
+"""Length of the diagonal platform behind the start point [m]."""
 FEET_HALF_SPAN = 0.25
 """The feet stay within ``|y| <= 0.17`` m (half the step width plus half a sole): the
 unknown ground ends where the edge crosses ``|y| = 0.25``."""
@@ -55,13 +57,14 @@ class Diagonal(CourseFamily):
     def build(self, rng: np.random.Generator, draw: Draw) -> Geometry:
         h = float(rng.uniform(*self.difficulty_range))
         theta = math.radians(float(rng.uniform(*ANGLE_DEG)))
-        sign = 1.0 if rng.integers(0, 2) else -1.0
-        slope = sign * math.tan(theta)
-        n = round(2 * STRIP_HALF_SPAN / STRIP_WIDTH)
-        ys = np.linspace(-STRIP_HALF_SPAN, STRIP_HALF_SPAN, n + 1)
-        boxes = []
-        for y0, y1 in zip(ys[:-1], ys[1:], strict=True):
-            x = draw.first_edge + 0.5 * (y0 + y1) * slope
-            boxes.append(draw.box((BACK, float(y0), 0.0), (x, float(y1), h)))
-        x_end = draw.first_edge + FEET_HALF_SPAN * abs(slope)
-        return Geometry(tuple(boxes), h, x_end)
+        phi = theta if rng.integers(0, 2) else -theta
+        e = draw.first_edge
+        length = e * math.cos(theta) + PLATFORM_BEHIND
+        half_width = e * math.sin(theta) + HALF_WIDTH
+        cx = e - 0.5 * length * math.cos(phi)
+        cy = 0.5 * length * math.sin(phi)
+        box = Box((cx - 0.5 * length, cy - half_width, 0.0),
+                  (cx + 0.5 * length, cy + half_width, h), draw.friction,
+                  yaw_deg=-math.degrees(phi))
+        x_end = e + FEET_HALF_SPAN * math.tan(theta)
+        return Geometry((box,), h, x_end)

@@ -561,6 +561,7 @@ def build_mjcf(
                 "size": _f(*box.half_size),
                 "material": "terrain",
                 "friction": _f(box.friction, 0.005, 0.0001),
+                **({"euler": _f(0.0, 0.0, math.radians(box.yaw_deg))} if box.yaw_deg else {}),
             },
         )
     _upper_body(world, p)

@@ -153,7 +153,7 @@ def surface_height_at(boxes: Sequence[Box], x: float, y: float) -> float:
     """The highest terrain surface at ``(x, y)`` (ground plane 0) [m]."""
     top = 0.0
     for b in boxes:
-        if b.min[0] <= x <= b.max[0] and b.min[1] <= y <= b.max[1]:
+        if b.covers(x, y):
             top = max(top, b.max[2])
     return top
 

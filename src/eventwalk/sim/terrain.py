@@ -32,6 +32,7 @@ Terrain files (TOML, see :func:`load_toml`)::
     min = [-1.0, -0.6, 0.0]     # one corner [m]
     max = [1.05, 0.6, 0.05]     # the opposite corner [m]
     friction = 1.0              # optional, in (0, 5]
+    yaw_deg = 0.0               # optional, in (-90, 90]: the box turned about its centre
 
 An optional ``[course]`` table carries a benchmark course's gait and nuisances
 (:mod:`eventwalk.sim.course_table`); :func:`to_toml` writes a terrain with it.
@@ -78,7 +79,7 @@ MAX_FRICTION = 5.0
 """Largest friction coefficient accepted from a terrain file."""
 
 _TOP_KEYS = ("box", "name", "course")
-_BOX_KEYS = ("min", "max", "friction")
+_BOX_KEYS = ("min", "max", "friction", "yaw_deg")
 _AXES = "xyz"
 
 
@@ -92,7 +93,7 @@ class TerrainError(ConfigError):
 def _surface(boxes: tuple[Box, ...], x: float, y: float) -> float:
     top = 0.0
     for b in boxes:
-        if b.min[0] <= x <= b.max[0] and b.min[1] <= y <= b.max[1]:
+        if b.covers(x, y):
             top = max(top, float(b.max[2]))
     return top
 
@@ -125,6 +126,7 @@ class Terrain:
                     "min": [float(v) for v in b.min],
                     "max": [float(v) for v in b.max],
                     "friction": float(b.friction),
+                    **({"yaw_deg": b.yaw_deg} if b.yaw_deg else {}),
                 }
                 for b in self.boxes
             ],
@@ -258,7 +260,12 @@ def _parse_box(where: str, raw: object) -> Box:
         raise TerrainError(
             f"{where}: 'friction' = {friction!r} is out of range (0, {MAX_FRICTION:g}]"
         )
-    return Box(lo, hi, float(friction))
+    yaw = raw.get("yaw_deg", 0.0)
+    if not _is_number(yaw):
+        raise TerrainError(f"{where}: 'yaw_deg' must be a number, got {yaw!r}")
+    if not (math.isfinite(yaw) and -90.0 < yaw <= 90.0):
+        raise TerrainError(f"{where}: 'yaw_deg' = {yaw!r} is out of range (-90, 90]")
+    return Box(lo, hi, float(friction), float(yaw))
 
 
 def load_toml(path: str | Path) -> Terrain:
@@ -328,6 +335,7 @@ def to_toml(terrain: Terrain) -> str:
             f"min = [{', '.join(repr(float(v)) for v in b.min)}]",
             f"max = [{', '.join(repr(float(v)) for v in b.max)}]",
             f"friction = {float(b.friction)!r}",
+            *([f"yaw_deg = {b.yaw_deg!r}"] if b.yaw_deg else []),
             "",
         ]
     return "\n".join(out)

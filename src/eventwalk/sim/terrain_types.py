@@ -1,4 +1,4 @@
-"""The one terrain primitive the model builder understands: an axis-aligned static box.
+"""The one terrain primitive the model builder understands: a static box, upright.
 
 :mod:`eventwalk.sim.terrain` builds scenarios (platforms, drops, obstacles) as tuples of
 :class:`Box`; :func:`eventwalk.robot.model.build_mjcf` adds each as a static box geom to the
@@ -37,6 +37,10 @@ class Box:
     min: Vec3
     max: Vec3
     friction: float = 1.0
+    yaw_deg: float = 0.0
+    """Rotation of the box about the vertical through its centre [deg], in ``(-90, 90]``:
+    the box is the axis-aligned box ``min``..``max`` turned by this angle (0: axis-aligned;
+    the top stays level)."""
 
     def __post_init__(self) -> None:
         lo = _vec3(self.min, "min")
@@ -46,9 +50,27 @@ class Box:
         f = float(self.friction)
         if not (math.isfinite(f) and f > 0.0):
             raise ValueError(f"Box.friction must be a positive number, got {self.friction!r}")
+        yaw = float(self.yaw_deg)
+        if not (math.isfinite(yaw) and -90.0 < yaw <= 90.0):
+            raise ValueError(f"Box.yaw_deg must be in (-90, 90], got {self.yaw_deg!r}")
         object.__setattr__(self, "min", lo)
         object.__setattr__(self, "max", hi)
         object.__setattr__(self, "friction", f)
+        object.__setattr__(self, "yaw_deg", yaw)
+
+    def covers(self, x: float, y: float) -> bool:
+        """Whether the point ``(x, y)`` lies over the box (its edges included).
+
+        For a turned box: ``|R(-yaw) (p - c)| <= half size`` per axis, ``c`` the centre.
+        """
+        lo, hi = self.min, self.max
+        if self.yaw_deg == 0.0:
+            return lo[0] <= x <= hi[0] and lo[1] <= y <= hi[1]
+        a = math.radians(self.yaw_deg)
+        dx, dy = x - 0.5 * (lo[0] + hi[0]), y - 0.5 * (lo[1] + hi[1])
+        u = math.cos(a) * dx + math.sin(a) * dy
+        v = -math.sin(a) * dx + math.cos(a) * dy
+        return abs(u) <= 0.5 * (hi[0] - lo[0]) and abs(v) <= 0.5 * (hi[1] - lo[1])
 
     @property
     def center(self) -> Vec3:
