@@ -100,3 +100,32 @@ def test_support_polygon_distance() -> None:
     feet = [[0.0, 0.1], [0.3, -0.1]]
     assert support_polygon_distance([0.15, 0.0], feet, sole) == 0.0
     assert math.isclose(support_polygon_distance([0.0, 0.3], feet, sole), 0.125, abs_tol=1e-9)
+
+
+def test_the_plant_is_simulated_and_the_controller_keeps_the_nominal_robot(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    from eventwalk.experiments import walk as walk_module
+    from eventwalk.robot.params import RobotParams
+
+    seen: dict[str, object] = {}
+
+    class Stop(Exception):
+        pass
+
+    def fake_sim(params: RobotParams, *a: object, **kw: object) -> None:
+        seen["sim"] = params
+        raise Stop
+
+    def fake_ctl(cfg: RunConfig, **kw: object) -> None:
+        seen["ctl"] = cfg.robot
+
+    monkeypatch.setattr(walk_module, "Simulator", fake_sim)
+    monkeypatch.setattr(walk_module, "WalkingController", fake_ctl)
+    heavy = dataclasses.replace(RobotParams(), mass_upper_body=24.2, friction=0.7)
+    with pytest.raises(Stop):
+        run_walk(RunConfig(), flat(), plant=heavy)
+    assert seen["sim"] is heavy and "ctl" not in seen  # the plant is built first
+    with pytest.raises(Stop):
+        run_walk(RunConfig(), flat())
+    assert seen["sim"] == RobotParams()
