@@ -23,7 +23,7 @@ from eventwalk.experiments.bench import BenchItem, BenchRuns, bench_run, run_ben
 from eventwalk.experiments.store import RunStore
 
 FAMILY, COURSES, MODE = "step-up", 2, "normal"
-TIMING = ("wall_time_s", "realtime_factor")
+TIMING = ("wall_time_s", "realtime_factor", "cpu_time_s")
 
 
 @pytest.fixture(scope="module")

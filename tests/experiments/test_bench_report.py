@@ -66,6 +66,11 @@ def test_markdown_table_and_failed_courses() -> None:
     assert "- drop, normal: 1 (1.0 cm, fall), 2 (2.0 cm, fall), 3 (3.0 cm, joint_limit)" in md
     assert "- drop, impact: 4 (4.0 cm, steps)" in md
     assert "rough, normal:" not in md
+    assert "CPU time" not in md  # no run records it
+    timed = BenchRuns(**{**RUNS.__dict__, "results": tuple(dict(r, cpu_time_s=3.0)
+                                                         for r in RUNS.results)})
+    assert ("CPU time of the runs (of 16 that record it): 48 s, 3.00 s per run; on 2 idle "
+            "cores the 16 runs take about 0.4 min.") in bench_markdown(timed, 1.0, "c", "b.png")
 
 
 def test_outputs_and_the_backend_is_left_alone(tmp_path: Path) -> None:

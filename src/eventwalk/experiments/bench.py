@@ -90,11 +90,16 @@ def bench_run(item: BenchItem, paper: bool = False) -> dict[str, Any]:
 
     The :class:`~eventwalk.experiments.walk.WalkResult` dict plus ``family``,
     ``course_seed``, ``difficulty_m`` (also as ``height_m``, the store's column),
-    ``planned_steps``, ``success``; ``failure`` is ``fall``, ``joint_limit`` or ``None``
+    ``planned_steps``, ``success``, ``cpu_time_s`` (this process's CPU time for the run:
+    the cost on an idle core, where ``wall_time_s`` also counts waiting for a busy one);
+    ``failure`` is ``fall``, ``joint_limit`` or ``None``
     and the simulator's message is in ``failure_detail`` (as in the sweep's results).
     """
+    import time
+
     from eventwalk.experiments.walk import run_walk
 
+    cpu0 = time.process_time()
     terrain = generate(item.family, item.course_seed)
     cfg, plant, noise_seed = course_setup(terrain, item.mode, paper)
     assert terrain.course is not None
@@ -106,7 +111,8 @@ def bench_run(item: BenchItem, paper: bool = False) -> dict[str, Any]:
     out["failure"] = failure_kind(out)
     n = planned_steps(terrain)
     out.update(family=item.family, course_seed=item.course_seed, difficulty_m=difficulty,
-               planned_steps=n, success=is_success(out, n))
+               planned_steps=n, success=is_success(out, n),
+               cpu_time_s=time.process_time() - cpu0)
     return out
 
 

@@ -83,6 +83,16 @@ def _pct(x: float) -> str:
     return f"{100 * x:.0f}"
 
 
+def _cpu_line(runs: BenchRuns) -> list[str]:
+    """The runs' own CPU time (the cost on idle cores; wall time counts any other load)."""
+    cpu = [float(r["cpu_time_s"]) for r in runs.results if r.get("cpu_time_s") is not None]
+    if not cpu:
+        return []
+    return [f"CPU time of the runs (of {len(cpu)} that record it): {sum(cpu):.0f} s, "
+            f"{sum(cpu) / len(cpu):.2f} s per run; on 2 idle cores the {len(runs.results)} "
+            f"runs take about {sum(cpu) / len(cpu) * len(runs.results) / 2 / 60:.1f} min.", ""]
+
+
 def bench_markdown(runs: BenchRuns, wall_time_s: float, command: str, figure: str) -> str:
     """``bench.md``: the table per family and mode, and the failed courses to replay."""
     stats = bench_stats(runs)
@@ -92,6 +102,7 @@ def bench_markdown(runs: BenchRuns, wall_time_s: float, command: str, figure: st
         f"{'the paper controller (--paper)' if runs.paper else 'the default controller'}; "
         f"{runs.n_computed} runs computed, {runs.n_cached} from the store, "
         f"{wall_time_s:.0f} s.", "",
+        *_cpu_line(runs),
         "Success: no fall, no joint limit, every planned step taken. The interval is the "
         "95 % Wilson score interval; max |pitch| and |roll| are medians over the courses of "
         "each walk's largest value.", "",
