@@ -22,6 +22,8 @@ from eventwalk.experiments.bench import BenchRuns, wilson_interval
 
 N_BINS = 4
 MODE_COLORS = {"normal": "tab:red", "impact": "tab:blue", "impact+glide": "tab:green"}
+MODE_LINES = {"normal": ("o-", 2.2), "impact": ("s--", 1.4), "impact+glide": ("^-", 1.0)}
+"""Marker, line style and width per mode: modes with equal rates stay visible."""
 CSV_COLUMNS = ("family", "course_seed", "mode", "difficulty_m", "success", "failure",
                "steps_completed", "planned_steps", "max_abs_pitch_deg", "max_abs_roll_deg",
                "failure_detail", "failure_joint")
@@ -157,11 +159,13 @@ def plot_bench(runs: BenchRuns, path: Path) -> None:
                        if min(N_BINS - 1, int((r["difficulty_m"] - lo) / width)) == b]
                 rates.append(sum(r["success"] for r in res) / len(res) if res
                              else float("nan"))
-            ax.plot(centres, rates, "o-", color=MODE_COLORS.get(m, "0.3"), label=m, lw=1.2,
+            style, lw = MODE_LINES.get(m, ("o-", 1.2))
+            ax.plot(centres, rates, style, color=MODE_COLORS.get(m, "0.3"), label=m, lw=lw,
                     ms=4)
         ax.set_title(f, fontsize=10)
+        ax.set_xlim(100 * lo, 100 * hi)
         ax.set_ylim(-0.05, 1.05)
-        ax.set_xlabel("difficulty [cm]", fontsize=8)
+        ax.set_xlabel("difficulty [cm] (bins of a quarter of the range)", fontsize=8)
         ax.set_ylabel("success rate", fontsize=8)
         ax.grid(alpha=0.3)
     axes.flat[0].legend(fontsize=7)
