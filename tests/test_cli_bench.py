@@ -117,3 +117,42 @@ def test_json_file_and_rerun_from_the_store(
     assert (tmp_path / "o" / "bench.sqlite").exists()
     code, out, _ = run_cli(argv, capsys)
     assert code == 0 and "0 runs computed, 12 from the store" in out
+
+
+def test_paper_flag_of_sweep_and_walk_turns_the_listed_switches_off(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    from eventwalk import paper
+    from eventwalk.experiments import reproduce as rep
+
+    monkeypatch.setattr(paper, "BEYOND_PAPER", ("events.glide_lateral",))
+    bases: list[Any] = []
+
+    def run_fn_factory(base: Any = None, seed: int = 0) -> Any:
+        bases.append(base)
+        return lambda mode, height: {"fell": True, "joint_limit": False, "height_m": height,
+                                     "failure_joint": None, "max_abs_pitch_deg": 1.0}
+
+    monkeypatch.setattr(rep, "platform_run_fn", run_fn_factory)
+    argv = ["sweep", "--mode", "normal", "--stop", "0.01", "--workers", "1", "--out",
+            str(tmp_path)]
+    assert run_cli(argv, capsys)[0] == 0
+    assert run_cli([*argv, "--paper"], capsys)[0] == 0
+    assert bases[0].events.glide_lateral is True and bases[1].events.glide_lateral is False
+
+    from eventwalk.experiments import walk as walk_module
+
+    class Stop(Exception):
+        pass
+
+    seen: list[Any] = []
+
+    def fake_run_walk(cfg: Any, *a: Any, **kw: Any) -> Any:
+        seen.append(cfg)
+        raise Stop
+
+    monkeypatch.setattr(walk_module, "run_walk", fake_run_walk)
+    for extra in ([], ["--paper"]):
+        with pytest.raises(Stop):
+            cli.main(["walk", *extra])
+    assert seen[0].events.glide_lateral is True and seen[1].events.glide_lateral is False

@@ -22,9 +22,9 @@ BEYOND_PAPER: tuple[str, ...] = ()
 paper; each is a ``bool``, ``True`` by default."""
 
 
-def paper_config(cfg: RunConfig, switches: tuple[str, ...] = BEYOND_PAPER) -> RunConfig:
-    """``cfg`` with every switch of ``switches`` off (the paper's controller)."""
-    for dotted in switches:
+def paper_config(cfg: RunConfig, switches: tuple[str, ...] | None = None) -> RunConfig:
+    """``cfg`` with every switch of ``switches`` (default :data:`BEYOND_PAPER`) off."""
+    for dotted in BEYOND_PAPER if switches is None else switches:
         section_name, field_name = dotted.split(".")
         section = getattr(cfg, section_name)
         if not isinstance(getattr(section, field_name), bool):
