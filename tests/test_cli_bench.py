@@ -40,6 +40,7 @@ def run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, s
         (["--courses", "x"], "argument --courses: invalid int value: 'x'"),
         (["--export", "drop", "x", "a.toml"], "--export SEED must be an integer >= 0"),
         (["--export", "drop", "-3", "a.toml"], "--export SEED -3 is out of range"),
+        (["--export", "drop", str(2**63), "a.toml"], "is out of range [0, 2**63)"),
         (["--export", "ramp", "1", "a.toml"], "--export FAMILY 'ramp' is not one of drop"),
         (["--export", "drop", "1", "a.txt"], "--export PATH a.txt must end in .toml"),
         (["--export", "drop", "1", "/no/such/dir/a.toml"], "folder /no/such/dir does not exist"),

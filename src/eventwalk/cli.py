@@ -380,7 +380,7 @@ def _bench_export(args: argparse.Namespace) -> int:
         seed = int(seed_text)
     except ValueError:
         raise UsageError(f"--export SEED must be an integer >= 0, got {seed_text!r}") from None
-    if seed < 0:
+    if not 0 <= seed < 2**63:
         raise UsageError(f"--export SEED {seed} is out of range [0, 2**63)")
     path = Path(path_text)
     if path.suffix.lower() != ".toml":
