@@ -18,6 +18,8 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
+from eventwalk.config_command import add_config_command, cmd_config
+from eventwalk.config_file import add_config_argument, config_of_args
 
 # config field -> the flag that sets it, so errors name what the user typed
 FLAG_OF_FIELD = {
@@ -37,19 +39,36 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _add_walk_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--mode", default="normal", help=f"control mode: {', '.join(MODES)}")
+    # the config flags default to None: unset, the --config file's value (or the default)
+    p.add_argument("--mode", default=None,
+                   help=f"control mode: {', '.join(MODES)} (default {RunConfig.mode})")
     p.add_argument(
         "--terrain", default="flat", help="flat, platform, obstacle or a PATH.toml of boxes"
     )
     p.add_argument("--height", type=float, default=None, help="platform height [m], 0..0.3")
-    p.add_argument("--steps", type=int, default=GaitConfig.n_steps, help="walking steps, 1..500")
-    p.add_argument(
-        "--step-length", type=float, default=GaitConfig.step_length, help="[m], -0.3..0.6"
-    )
-    p.add_argument(
-        "--step-time", type=float, default=GaitConfig.step_time, help="DSP + SSP [s], 0.3..3"
-    )
+    p.add_argument("--steps", type=int, default=None,
+                   help=f"walking steps, 1..500 (default {GaitConfig.n_steps})")
+    p.add_argument("--step-length", type=float, default=None,
+                   help=f"[m], -0.3..0.6 (default {GaitConfig.step_length:g})")
+    p.add_argument("--step-time", type=float, default=None,
+                   help=f"DSP + SSP [s], 0.3..3 (default {GaitConfig.step_time:g})")
     p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+    add_config_argument(p)
+
+
+def _add_view_flags(p: argparse.ArgumentParser) -> None:
+    """``--view [native|web|auto]``, ``--rerun PATH.rrd``, ``--rerun-spawn``."""
+    p.add_argument(
+        "--view", nargs="?", const="auto", default=None, metavar="MODE",
+        help="watch the walk live: native (a window), web (MuJoCo's browser viewer: open the "
+        "printed URL) or auto (native where there is a display; the default of a bare "
+        "--view); the view stays open after the walk until closed",
+    )  # fmt: skip
+    p.add_argument("--rerun", type=Path, default=None, metavar="PATH.rrd",
+                   help="write a Rerun recording (3-D robot and the log's series) here; "
+                   "needs pip install 'eventwalk[rerun]'")
+    p.add_argument("--rerun-spawn", action="store_true",
+                   help="stream the recording to a Rerun viewer started for it (needs a display)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -62,11 +81,12 @@ def build_parser() -> argparse.ArgumentParser:
     walk.add_argument("--log", type=Path, help="write the per-cycle time series (CSV) here")
     walk.add_argument("--plot", type=Path, help="write a PNG of the walk here")
     walk.add_argument("--video", type=Path, help="write an MP4 (off-screen rendering) here")
-    walk.add_argument("--view", action="store_true", help="MuJoCo's interactive viewer")
+    _add_view_flags(walk)
     _add_paper_flag(walk)
 
     model = sub.add_parser("model", help="write the generated MuJoCo model (MJCF)")
     model.add_argument("--out", type=Path, required=True, help="the MJCF file to write")
+    add_config_argument(model)  # its [robot] tables
 
     sweep = sub.add_parser("sweep", help="the platform-height sweep of a mode (Table 1)")
     sweep.add_argument("--mode", default="all", help=f"{', '.join(MODES)} or all")
@@ -81,6 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="results store (default <out>/sweeps.sqlite)")
     sweep.add_argument("--json", type=Path, help="write the sweep result here")
     sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+    add_config_argument(sweep)
     _add_paper_flag(sweep)
     _add_bench_parser(sub)
 
@@ -90,6 +111,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="0.5 cm increments up to 10 cm (a few minutes)")
     rep.add_argument("--workers", type=int, default=None,
                      help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
+    add_config_argument(rep)
+    add_config_command(sub)
     return parser
 
 
@@ -122,21 +145,24 @@ def _check_height_flag(flag: str, value: float, lo: float, hi: float) -> None:
 
 
 def config_from_args(args: argparse.Namespace) -> RunConfig:
-    """The run configuration the walk flags ask for (validated)."""
-    if args.mode not in MODES:
+    """The run configuration of ``walk``: the ``--config`` file (or the defaults) with the
+    flags given on the command line over it (validated)."""
+    if args.mode is not None and args.mode not in MODES:
         raise UsageError(f"--mode {args.mode!r} is not one of {', '.join(MODES)}")
     if args.seed < 0:
         raise UsageError(f"--seed {args.seed} is out of range [0, 2**63)")
-    gait = dataclasses.replace(
-        GaitConfig(), n_steps=args.steps, step_length=args.step_length, step_time=args.step_time
-    )
-    cfg = RunConfig(mode=args.mode, gait=gait)
+    base = config_of_args(args, RunConfig())  # a bad file: ConfigError naming it
+    flags = {"n_steps": args.steps, "step_length": args.step_length,
+             "step_time": args.step_time}
+    gait = dataclasses.replace(base.gait, **{k: v for k, v in flags.items() if v is not None})
+    cfg = base.replace(mode=args.mode or base.mode, gait=gait)
     try:
         cfg.validate()
     except ConfigError as e:
         msg = str(e)
         for fieldname, flag in FLAG_OF_FIELD.items():
-            msg = msg.replace(fieldname + " ", flag + " ")
+            if flags[fieldname.split(".")[1]] is not None:
+                msg = msg.replace(fieldname + " ", flag + " ")
         raise UsageError(msg) from None
     return cfg
 
@@ -156,7 +182,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
         raise UsageError(str(e)) from None
     plant = None
     if terrain.course is not None:
-        cfg, plant, args.seed = _course_walk(args, terrain)
+        cfg, plant, args.seed = _course_walk(args, terrain, cfg)
     elif args.paper:
         from eventwalk.paper import paper_config
 
@@ -166,14 +192,8 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
     from eventwalk.experiments.walk import run_walk
 
-    viewer = None
-    if args.view:
-        from eventwalk.sim.viewer import ViewerUnavailable, open_viewer
-
-        try:
-            viewer = open_viewer()
-        except ViewerUnavailable as e:
-            raise UsageError(f"--view: {e}") from None
+    viewer = open_view(args.view)
+    recording = open_rerun(args.rerun, args.rerun_spawn, cfg, terrain)
     from eventwalk.sim.render import RenderUnavailable
 
     try:
@@ -186,9 +206,15 @@ def cmd_walk(args: argparse.Namespace) -> int:
             viewer=viewer,
             height_m=args.height or 0.0,
             plant=plant,
+            observers=[recording] if recording is not None else [],
         )
+        if recording is not None and log is not None:
+            recording.finish(log, result.events)
     except RenderUnavailable as e:
         raise UsageError(f"--video: {e}") from None
+    finally:
+        if recording is not None:
+            recording.close()
     out: dict[str, Any] = result.to_dict()
     if args.json is not None:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
@@ -208,18 +234,68 @@ def cmd_walk(args: argparse.Namespace) -> int:
     )
     if result.failure is not None:
         print(result.failure)
-        if result.failure.startswith("diverged"):
-            return 3
+    if viewer is not None:
+        if viewer.is_open:
+            print("eventwalk: the walk is over; close the viewer (or Ctrl-C) to exit",
+                  file=sys.stderr)
+        viewer.hold()
+        viewer.close()
+    if result.failure is not None and result.failure.startswith("diverged"):
+        return 3
     return 0
+
+
+def open_view(mode: str | None) -> Any:
+    """The ``--view`` callback (:class:`~eventwalk.sim.viewer.SimViewer`), or None."""
+    if mode is None:
+        return None
+    from eventwalk.sim.viewer import VIEW_MODES, ViewerUnavailable, open_viewer
+
+    if mode not in VIEW_MODES:
+        raise UsageError(f"--view {mode!r} is not one of {', '.join(VIEW_MODES)}")
+    try:
+        return open_viewer(mode)
+    except ViewerUnavailable as e:
+        raise UsageError(f"--view {mode}: {e}") from None
+
+
+def open_rerun(path: Path | None, spawn: bool, cfg: RunConfig, terrain: Any) -> Any:
+    """The ``--rerun``/``--rerun-spawn`` recorder
+    (:class:`~eventwalk.experiments.rerun_recording.RerunRecorder`), or None."""
+    if path is None and not spawn:
+        return None
+    flag = "--rerun" if path is not None else "--rerun-spawn"
+    if path is not None and path.suffix != ".rrd":
+        raise UsageError(f"--rerun {path}: expected a .rrd file name")
+    _check_writable("--rerun", path)
+    from eventwalk.experiments.rerun_recording import (
+        RerunRecorder,
+        RerunUnavailable,
+        import_rerun,
+        planned_footholds,
+    )
+    from eventwalk.robot.model import compile_model
+    from eventwalk.sim.viewer import has_display
+
+    try:
+        import_rerun()
+    except RerunUnavailable as e:
+        raise UsageError(f"{flag}: {e}") from None
+    if spawn and not has_display():
+        raise UsageError("--rerun-spawn: no display (DISPLAY/WAYLAND_DISPLAY unset); write "
+                         "the recording with --rerun PATH.rrd and open it where there is one")
+    model = compile_model(cfg.robot, terrain.boxes, cfg.sim.physics_dt)
+    footholds = planned_footholds(cfg.gait, terrain.start_height)
+    return RerunRecorder(model, cfg.robot, footholds, path=path, spawn=spawn)
 
 
 def cmd_model(args: argparse.Namespace) -> int:
     from eventwalk.robot.model import build_mjcf, compile_model, describe
-    from eventwalk.robot.params import RobotParams
 
     _check_writable("--out", args.out)
-    params = RobotParams()
-    args.out.write_text(build_mjcf(params))
+    cfg = config_of_args(args, RunConfig())
+    params = cfg.robot
+    args.out.write_text(with_stand_keyframe(build_mjcf(params), cfg))
     info = describe(compile_model(params))
     print(f"wrote {args.out}")
     print(f"mass {info['total_mass_kg']:.1f} kg, height {info['height_m']:.2f} m, "
@@ -227,6 +303,33 @@ def cmd_model(args: argparse.Namespace) -> int:
     for j in info["joints"]:
         print(f"  {j['name']:<18} [{j['range_deg'][0]:7.1f}, {j['range_deg'][1]:7.1f}] deg")
     return 0
+
+
+def with_stand_keyframe(xml: str, cfg: RunConfig | None = None) -> str:
+    """The MJCF ``xml`` with a keyframe ``stand``: the walk's start pose (base, joints, the
+    servos' commands and motor states holding it), so a viewer opens the robot standing
+    (MuJoCo's simulate/viewer: load key 0)."""
+    import xml.etree.ElementTree as ET
+
+    from eventwalk.control.controller import WalkingController
+    from eventwalk.sim.simulator import Simulator
+
+    cfg = cfg or RunConfig()
+    sim = Simulator(cfg.robot, cfg.sim)
+    sim.reset(*WalkingController(cfg).initial_pose())
+    d = sim.data
+
+    def text(values: Any) -> str:
+        return " ".join(f"{float(v):.9g}" for v in values)
+
+    root = ET.fromstring(xml)
+    key = ET.SubElement(ET.SubElement(root, "keyframe"), "key", name="stand")
+    key.set("qpos", text(d.qpos))
+    key.set("ctrl", text(d.ctrl))
+    if len(d.act):
+        key.set("act", text(d.act))
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode")
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -254,16 +357,18 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
     from eventwalk.experiments.executors import make_executor
     from eventwalk.experiments.reproduce import SweepProgressPrinter, sweep_modes, sweep_summary
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
     from eventwalk.experiments.store import RunStore
+    from eventwalk.paper import paper_config
+
+    base = config_of_args(args, PLATFORM_CONFIG)
+    if args.paper:
+        base = paper_config(base)
 
     try:
         executor = make_executor(args.executor, workers, args.address)
     except ConfigError as e:
         raise UsageError(str(e)) from None
-    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
-    from eventwalk.paper import paper_config
-
-    base = paper_config(PLATFORM_CONFIG) if args.paper else PLATFORM_CONFIG
     progress = SweepProgressPrinter(sys.stderr)
     try:
         with RunStore(db) as store:
@@ -302,11 +407,16 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
     if args.out.exists() and not args.out.is_dir():
         raise UsageError(f"--out {args.out} is a file, expected a folder")
     from eventwalk.experiments.reproduce import ReproduceSettings, reproduce, stderr_progress
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
 
+    base = config_of_args(args, PLATFORM_CONFIG)
     command = "eventwalk reproduce --out " + str(args.out) + (" --quick" if args.quick else "")
     command += f" --workers {workers}"
+    if args.config is not None:
+        command += f" --config {args.config}"
     res = reproduce(
-        ReproduceSettings(out=args.out, quick=args.quick, workers=workers, command=command),
+        ReproduceSettings(out=args.out, quick=args.quick, workers=workers, command=command,
+                          base=base),
         stderr_progress(),
     )
     from eventwalk.experiments.reproduce import sweep_summary
@@ -351,20 +461,23 @@ def _add_bench_parser(sub: Any) -> None:
                    help="write course SEED of FAMILY as a terrain file and exit")
 
 
-def _course_walk(args: argparse.Namespace, terrain: Any) -> tuple[RunConfig, Any, int]:
-    """``walk --terrain COURSE.toml``: the gait, plant and noise seed of its [course]."""
+def _course_walk(
+    args: argparse.Namespace, terrain: Any, cfg: RunConfig
+) -> tuple[RunConfig, Any, int]:
+    """``walk --terrain COURSE.toml``: ``cfg`` (``--mode``, ``--config``) with the gait, the
+    plant and the noise seed of the file's [course] table."""
     from eventwalk.experiments.bench import course_setup
 
-    defaults = {"steps": GaitConfig.n_steps, "step_length": GaitConfig.step_length,
-                "step_time": GaitConfig.step_time, "seed": 0}
-    for name, default in defaults.items():
-        if getattr(args, name) != default:
+    given = {"steps": args.steps, "step_length": args.step_length,
+             "step_time": args.step_time, "seed": args.seed or None}
+    for name, value in given.items():
+        if value is not None:
             raise UsageError(
                 f"--{name.replace('_', '-')} does not apply to {args.terrain}: its [course] "
                 "table sets the gait and the noise seed"
             )
     try:
-        return course_setup(terrain, args.mode, args.paper)
+        return course_setup(terrain, cfg.mode, args.paper, base=cfg)
     except ConfigError as e:
         raise UsageError(f"{args.terrain}: {e}") from None
 
@@ -479,10 +592,12 @@ def main(argv: Sequence[str] | None = None) -> int:
             return cmd_sweep(args)
         if args.command == "reproduce":
             return cmd_reproduce(args)
+        if args.command == "config":
+            return cmd_config(args)
         if args.command == "bench":
             return cmd_bench(args)
         raise UsageError(f"unknown command {args.command}")
-    except UsageError as e:
+    except (UsageError, ConfigError) as e:  # ConfigError: a --config file, named in it
         print(f"eventwalk: error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
