@@ -33,6 +33,8 @@ KeyFn = Callable[[str, float], str]
 FAILURES = ("fall", "joint_limit", "stop")
 HEIGHT_DECIMALS = 6
 MAX_HEIGHTS = 1_000_000
+POLL_S = 0.2
+"""How often a sweep looks for a run another sweep is computing [s]."""
 
 
 @dataclass(frozen=True)
@@ -139,12 +141,16 @@ def sweep_heights(
     key_fn: KeyFn | None = None,
     batch: int | None = None,
     progress: ProgressFn | None = None,
+    poll_s: float = POLL_S,
 ) -> SweepResult:
     """Raise the height from ``start`` by ``increment`` up to ``stop`` until a run fails.
 
     Heights are evaluated in batches of ``batch`` (default ``executor.workers``) consecutive
-    heights that are not in ``store`` yet; each finished run is stored at once under
-    ``key_fn(mode, height)``. No batch is launched once a failure is known: every height
+    heights that are not in ``store`` yet; each is claimed in the store before it is
+    computed (:meth:`~eventwalk.experiments.store.RunStore.claim`) and stored under
+    ``key_fn(mode, height)`` as soon as it finishes. A height another live sweep claimed is
+    waited for (polled every ``poll_s``) and taken from the store, so two sweeps on one
+    store compute each run once. No batch is launched once a failure is known: every height
     below it has been evaluated by then, so the answer is that of the sequential protocol.
     """
     executor = SerialExecutor() if executor is None else executor
@@ -158,7 +164,6 @@ def sweep_heights(
     n = len(heights)
     results: dict[int, dict[str, Any]] = {}
     cached: set[int] = set()
-    first_fail: int | None = None
 
     def key(i: int) -> str:
         assert key_fn is not None
@@ -169,35 +174,64 @@ def sweep_heights(
             r = results[i]
             progress(SweepProgress(mode, heights[i], r, was_cached, is_failure(r), len(results), n))
 
+    def lowest_failure() -> int | None:
+        return min((j for j in results if is_failure(results[j])), default=None)
+
+    def take(i: int) -> str:
+        """Claim height ``i``: ``done`` (known now), ``mine`` (to compute) or ``taken``."""
+        if store is None:
+            return "mine"
+        status, got = store.claim(key(i))
+        if got is not None:
+            results[i] = _check_result(mode, heights[i], got)
+            cached.add(i)
+            report(i, True)
+        return status
+
     fn = partial(timed_run, run_fn, mode)
     index_of = {h: i for i, h in enumerate(heights)}
+    mine: list[int] = []
+    others: set[int] = set()  # claimed by another live sweep
     i = 0
-    while i < n and first_fail is None:
-        todo: list[int] = []
-        while i < n and len(todo) < batch:
-            got = store.get(key(i)) if store is not None else None
-            if got is not None:
-                results[i] = _check_result(mode, heights[i], got)
-                cached.add(i)
-                report(i, True)
-                if is_failure(results[i]):
-                    first_fail = i
-                    i += 1
+    try:
+        while True:
+            ff = lowest_failure()
+            limit = n if ff is None else ff
+            others = {j for j in others if j < limit}
+            while i < limit and len(mine) < batch:
+                status = take(i)
+                i += 1
+                if status == "mine":
+                    mine.append(i - 1)
+                elif status == "taken":
+                    others.add(i - 1)
+                elif is_failure(results[i - 1]):
                     break
-            else:
-                todo.append(i)
-            i += 1
-        if todo:
-            for h, res in executor.map_unordered(fn, [heights[j] for j in todo]):
-                j = index_of[h]
-                results[j] = _check_result(mode, h, res)
-                if store is not None:
-                    store.put(key(j), results[j])
-                report(j, False)
-        fails = [j for j in results if is_failure(results[j])]
-        if fails:
-            first_fail = min(fails)
+            if mine:
+                for h, res in executor.map_unordered(fn, [heights[j] for j in mine]):
+                    j = index_of[h]
+                    results[j] = _check_result(mode, h, res)
+                    if store is not None:
+                        store.put(key(j), results[j])
+                    mine.remove(j)
+                    report(j, False)
+            elif others:
+                before = len(results)
+                for j in sorted(others):
+                    status = take(j)
+                    if status != "taken":
+                        others.discard(j)
+                        if status == "mine":
+                            mine.append(j)
+                if not mine and len(results) == before:
+                    time.sleep(poll_s)
+            elif i >= limit:
+                break
+    finally:
+        if store is not None and mine:
+            store.release([key(j) for j in mine])
 
+    first_fail = lowest_failure()
     if first_fail is None:
         last = max(results) if results else -1
         assert last == n - 1
