@@ -151,7 +151,7 @@ def test_load_valid_file(tmp_path: Path) -> None:
 
 
 def test_name_defaults_to_the_stem(tmp_path: Path) -> None:
-    t = load_toml(write(tmp_path, "[[box]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n", "ramp.toml"))
+    t = load_toml(write(tmp_path, "[[box]]\nmin = [-1, -1, 0]\nmax = [1, 1, 1]\n", "ramp.toml"))
     assert t.name == "ramp" and t.start_height == 1.0
 
 
@@ -228,7 +228,7 @@ def test_friction_limits_are_inclusive_at_5(tmp_path: Path) -> None:
 def test_missing_file(tmp_path: Path) -> None:
     with pytest.raises(TerrainError, match=r"terrain file .*nope\.toml: not found"):
         load_toml(tmp_path / "nope.toml")
-    with pytest.raises(TerrainError, match="cannot read"):
+    with pytest.raises(TerrainError, match="is a folder, expected a file"):
         load_toml(tmp_path)  # a directory
 
 

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from eventwalk.config import RunConfig
+from eventwalk.config import ConfigError, RunConfig
 from eventwalk.control.controller import WalkingController
 from eventwalk.records import FloatArray
 from eventwalk.sim.simulator import Simulator
@@ -187,6 +187,20 @@ def zmp_metrics(log: WalkLog, sole: tuple[float, float, float]) -> dict[str, flo
     }
 
 
+MAX_SEED = 2**63
+"""Seeds are integers in ``[0, MAX_SEED)``."""
+
+
+def check_seed(seed: object, name: str = "seed") -> int:
+    """``seed`` if it is an integer in ``[0, 2**63)`` (numpy integers too), else
+    :class:`~eventwalk.config.ConfigError`."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise ConfigError(f"{name} = {seed!r} must be an integer in [0, 2**63)")
+    if not 0 <= int(seed) < MAX_SEED:
+        raise ConfigError(f"{name} = {seed!r} is out of range [0, 2**63)")
+    return int(seed)
+
+
 def run_walk(
     cfg: RunConfig,
     terrain: Terrain,
@@ -197,10 +211,20 @@ def run_walk(
     viewer: Any = None,
     height_m: float = 0.0,
 ) -> tuple[WalkResult, WalkLog | None]:
-    """Simulate one walk. Returns the result and (with ``keep_log``) the per-cycle log."""
+    """Simulate one walk. Returns the result and (with ``keep_log``) the per-cycle log.
+
+    :class:`~eventwalk.config.ConfigError` for a seed outside ``[0, 2**63)`` (``None``
+    included: a run must be reproducible) and for a walk longer than ``sim.max_time``.
+    """
+    check_seed(seed)
     cfg.validate()
     sim = Simulator(cfg.robot, cfg.sim, terrain.boxes, seed=seed)
     ctl = WalkingController(cfg, ground_z=terrain.start_height)
+    if ctl.done_time > cfg.sim.max_time:
+        raise ConfigError(
+            f"sim.max_time = {cfg.sim.max_time:g} s is shorter than the planned walk "
+            f"({ctl.done_time:.1f} s): raise it or walk fewer steps"
+        )
     base_pos, base_quat, q0 = ctl.initial_pose()
     sim.reset(base_pos, base_quat, q0)
     dt = cfg.sim.control_dt

@@ -32,6 +32,9 @@ Terrain files (TOML, see :func:`load_toml`)::
     min = [-1.0, -0.6, 0.0]     # one corner [m]
     max = [1.05, 0.6, 0.05]     # the opposite corner [m]
     friction = 1.0              # optional, in (0, 5]
+
+The file is a regular file of at most 1 MB (a FIFO or a device is refused at once), and no
+box may rise into the robot's start pose or float under it (:func:`check_start_pose`).
 """
 
 from __future__ import annotations
@@ -45,7 +48,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from eventwalk.config import ConfigError
+from eventwalk.config import ConfigError, GaitConfig
+from eventwalk.paths import read_bounded
 from eventwalk.robot.params import RobotParams
 from eventwalk.sim.terrain_types import Box
 
@@ -72,6 +76,21 @@ MAX_BOX_SIZE = 100.0
 """Largest box edge accepted from a terrain file [m]."""
 MAX_FRICTION = 5.0
 """Largest friction coefficient accepted from a terrain file."""
+
+START_FOOT_Y = 0.5 * GaitConfig().step_width
+"""The feet's lateral positions at the start, ``y = +-START_FOOT_Y`` [m] (default gait)."""
+START_HEIGHT_ABOVE_GROUND = (
+    _ROBOT.ankle_height + _ROBOT.shank_length + _ROBOT.thigh_length + _ROBOT.pelvis_to_hip
+    + _ROBOT.neck_height + 0.25
+)
+"""The standing robot's height above its ground, head included [m] (about 1.8 m)."""
+START_FOOTPRINT = (
+    (-SOLE_BACK, SOLE_FRONT),
+    (-START_FOOT_Y - 0.5 * _ROBOT.sole_width, START_FOOT_Y + 0.5 * _ROBOT.sole_width),
+)
+"""``(x range, y range)`` covered by the soles at the start pose [m]."""
+_EPS = 1e-9
+MAX_TERRAIN_FILE_BYTES = 1_000_000
 
 _TOP_KEYS = ("box", "name")
 _BOX_KEYS = ("min", "max", "friction")
@@ -255,14 +274,64 @@ def _parse_box(where: str, raw: object) -> Box:
     return Box(lo, hi, float(friction))
 
 
+def _over_footprint(b: Box) -> bool:
+    (x0, x1), (y0, y1) = START_FOOTPRINT
+    return b.min[0] < x1 and b.max[0] > x0 and b.min[1] < y1 and b.max[1] > y0
+
+
+def _carried(b: Box, boxes: tuple[Box, ...]) -> bool:
+    """Whether ``b`` stands on the ground or on another box."""
+    if b.min[2] <= _EPS:
+        return True
+    return any(
+        o is not b and o.min[2] < b.min[2] <= o.max[2] + _EPS
+        and o.min[0] < b.max[0] and o.max[0] > b.min[0]
+        and o.min[1] < b.max[1] and o.max[1] > b.min[1]
+        for o in boxes
+    )
+
+
+def check_start_pose(boxes: tuple[Box, ...], head: str = "terrain") -> None:
+    """:class:`TerrainError` naming the box (1-based) that rises into the robot's start
+    pose (the legs and feet above :data:`START_FOOTPRINT`), floats above the ground under
+    it, or leaves a sole without ground at the start height."""
+    start = _surface(boxes, 0.0, 0.0)
+    top = start + START_HEIGHT_ABOVE_GROUND
+    (x0, x1), (y0, y1) = START_FOOTPRINT
+    where = f"x in [{x0:g}, {x1:g}], y in [{y0:g}, {y1:g}]"
+    for k, b in enumerate(boxes, start=1):
+        if not _over_footprint(b):
+            continue
+        if b.max[2] > start + _EPS and b.min[2] < top:
+            raise TerrainError(
+                f"{head}: box {k} (z {b.min[2]:g} to {b.max[2]:g}) rises into the robot's "
+                f"start pose (its feet at {where}, standing at z = {start:g})"
+            )
+        if not _carried(b, boxes):
+            raise TerrainError(
+                f"{head}: box {k} floats above the ground under the robot's start (its "
+                f"bottom is at z = {b.min[2]:g} m and no box carries it)"
+            )
+    for side, y in (("left", START_FOOT_Y), ("right", -START_FOOT_Y)):
+        for cx in (x0, x1):
+            for cy in (y - 0.5 * _ROBOT.sole_width, y + 0.5 * _ROBOT.sole_width):
+                z = _surface(boxes, cx, cy)
+                if abs(z - start) > _EPS:
+                    raise TerrainError(
+                        f"{head}: the {side} sole at the start has ground at z = {z:g} under "
+                        f"its corner ({cx:g}, {cy:g}), not the start height z = {start:g}: "
+                        "a box must carry both feet"
+                    )
+
+
 def load_toml(path: str | Path) -> Terrain:
     """Read a terrain file (format in the module docstring); :class:`TerrainError` if bad."""
     p = Path(path)
     head = f"terrain file {p}"
     try:
-        data = p.read_bytes()
-    except FileNotFoundError:
-        raise TerrainError(f"{head}: not found") from None
+        data = read_bounded("terrain file", p, MAX_TERRAIN_FILE_BYTES)
+    except ConfigError as e:
+        raise TerrainError(str(e)) from None
     except OSError as e:
         raise TerrainError(f"{head}: cannot read: {e.strerror or e}") from None
     try:
@@ -302,6 +371,7 @@ def load_toml(path: str | Path) -> Terrain:
     if not raw_boxes:
         raise TerrainError(f"{head}: no boxes (add at least one [[box]] table)")
     boxes = tuple(_parse_box(f"{head}: box {i}", b) for i, b in enumerate(raw_boxes, start=1))
+    check_start_pose(boxes, head)
     return Terrain(name, boxes)
 
 
