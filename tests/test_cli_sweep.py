@@ -17,7 +17,8 @@ import pytest
 
 from eventwalk import cli
 from eventwalk.experiments import reproduce as rep
-from eventwalk.experiments.reproduce import SweepProgressPrinter
+from eventwalk.experiments import scenarios
+from eventwalk.experiments.progress import SweepProgressPrinter
 from eventwalk.experiments.sweep import SweepProgress
 
 
@@ -107,7 +108,7 @@ def fake_runs(monkeypatch: pytest.MonkeyPatch) -> list[tuple[str, float]]:
 
         return run
 
-    monkeypatch.setattr(rep, "platform_run_fn", run_fn_factory)
+    monkeypatch.setattr(scenarios, "platform_run_fn", run_fn_factory)
     return calls
 
 
@@ -170,10 +171,10 @@ def test_sweep_run_error_is_one_line(
 
         return run
 
-    monkeypatch.setattr(rep, "platform_run_fn", factory)
+    monkeypatch.setattr(scenarios, "platform_run_fn", factory)
     code, out, err = run_cli(["sweep", "--mode", "impact", "--workers", "1", "--out",
                               str(tmp_path)], capsys)
-    assert code == 1
+    assert code == 3  # a sweep failed
     last = err.strip().splitlines()[-1]
     assert "a run failed: KeyError: 'impact'" in last and "a rerun resumes" in last
     rows = sqlite3.connect(tmp_path / "sweeps.sqlite").execute(

@@ -1,10 +1,10 @@
 """The ``eventwalk`` command line.
 
-Bad input never gives a traceback: every problem is one line naming the flag (or the
-config field, or the terrain file entry) and its allowed range, exit status 2. A diverging
-simulation stops with a one-line message and exit status 3. ``sweep``: a run that raises
-gives a one-line message and exit status 1, Ctrl-C exit status 130; the finished runs stay
-in the store either way.
+Exit status: 0 done; 2 bad input (a flag, a config field, a terrain file, a path, a results
+store: one line naming it and its allowed range, never a traceback); 3 the simulation
+diverged or a sweep failed (one line); 130 Ctrl-C (SIGINT), 143 SIGTERM. Every path is
+checked before any work (:mod:`eventwalk.paths`); an interrupted or failed sweep keeps its
+finished runs in the store.
 """
 
 from __future__ import annotations
@@ -12,12 +12,17 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
+import os
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
+from eventwalk.paths import Input, Output, PathError, check_paths
 
 # config field -> the flag that sets it, so errors name what the user typed
 FLAG_OF_FIELD = {
@@ -27,8 +32,38 @@ FLAG_OF_FIELD = {
 }
 
 
+EXIT_OK = 0
+EXIT_BAD_INPUT = 2
+EXIT_FAILED = 3
+"""The simulation diverged, a run raised or a sweep failed."""
+EXIT_SIGINT = 130
+EXIT_SIGTERM = 143
+MAX_SEED = 2**63
+
+# what each output flag writes: the file extensions accepted
+OUTPUT_SUFFIXES = {
+    "--json": (".json",),
+    "--log": (".csv",),
+    "--plot": (".png", ".pdf", ".svg"),
+    "--video": (".mp4",),
+    "model --out": (".xml", ".mjcf"),
+}
+
+
 class UsageError(Exception):
-    """A one-line user error."""
+    """A one-line user error (exit status 2)."""
+
+
+class RunFailed(Exception):
+    """A one-line failure of the work itself (exit status 3)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C (the same cleanup), exit status 143."""
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise Terminated
 
 
 class _Parser(argparse.ArgumentParser):
@@ -49,7 +84,7 @@ def _add_walk_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--step-time", type=float, default=GaitConfig.step_time, help="DSP + SSP [s], 0.3..3"
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, 0..2**63-1")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -79,14 +114,13 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--db", type=Path, default=None,
                        help="results store (default <out>/sweeps.sqlite)")
     sweep.add_argument("--json", type=Path, help="write the sweep result here")
-    sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+    sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, 0..2**63-1")
 
     rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
     rep.add_argument("--out", type=Path, required=True, help="output folder (report.md)")
     rep.add_argument("--quick", action="store_true",
                      help="0.5 cm increments up to 10 cm (a few minutes)")
-    rep.add_argument("--workers", type=int, default=None,
-                     help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
+    _add_pool_flags(rep)
     return parser
 
 
@@ -97,23 +131,35 @@ SWEEP_MIN_INCREMENT = 0.0001
 
 def _add_pool_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, default=None,
-                   help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
+                   help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPUs of this machine, "
+                        "or of the Ray cluster)")
     p.add_argument("--executor", default="local", help="local (process pool) or ray")
     p.add_argument("--address", default=None, help="ray cluster address (--executor ray)")
 
 
-def _workers(args: argparse.Namespace) -> int:
-    import os
+def _pool(args: argparse.Namespace) -> tuple[str, int | None]:
+    """The executor name and worker count the pool flags ask for (``None``: the Ray
+    cluster's CPUs, known once it is reached)."""
+    from eventwalk.experiments.executors import EXECUTORS
 
-    n = args.workers if args.workers is not None else (os.cpu_count() or 1)
-    if not 1 <= n <= MAX_WORKERS:
-        raise UsageError(f"--workers {n} is out of range [1, {MAX_WORKERS}]")
-    return int(n)
+    if args.executor not in EXECUTORS:
+        raise UsageError(f"--executor {args.executor!r} is not one of {', '.join(EXECUTORS)}")
+    if args.address is not None and args.executor != "ray":
+        raise UsageError("--address applies to --executor ray only")
+    if args.workers is None:
+        return args.executor, (None if args.executor == "ray" else (os.cpu_count() or 1))
+    if not 1 <= args.workers <= MAX_WORKERS:
+        raise UsageError(f"--workers {args.workers} is out of range [1, {MAX_WORKERS}]")
+    return args.executor, int(args.workers)
+
+
+def _check_seed(value: int) -> int:
+    if not 0 <= value < MAX_SEED:
+        raise UsageError(f"--seed {value} is out of range [0, 2**63)")
+    return value
 
 
 def _check_height_flag(flag: str, value: float, lo: float, hi: float) -> None:
-    import math
-
     if not (math.isfinite(value) and lo <= value <= hi):
         raise UsageError(f"{flag} {value!r} is out of range [{lo:g}, {hi:g}] (metres)")
 
@@ -122,8 +168,7 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     """The run configuration the walk flags ask for (validated)."""
     if args.mode not in MODES:
         raise UsageError(f"--mode {args.mode!r} is not one of {', '.join(MODES)}")
-    if args.seed < 0:
-        raise UsageError(f"--seed {args.seed} is out of range [0, 2**63)")
+    _check_seed(args.seed)
     gait = dataclasses.replace(
         GaitConfig(), n_steps=args.steps, step_length=args.step_length, step_time=args.step_time
     )
@@ -138,21 +183,90 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     return cfg
 
 
-def _check_writable(flag: str, path: Path | None) -> None:
-    if path is not None and not path.parent.exists():
-        raise UsageError(f"{flag} {path}: folder {path.parent} does not exist")
+# -- paths: every one checked before any work ----------------------------------------------
+
+
+def _checked(outputs: list[Output], inputs: list[Input] | None = None) -> None:
+    try:
+        check_paths(outputs, inputs or [])
+    except PathError as e:
+        raise UsageError(str(e)) from None
+
+
+def _file_outputs(args: argparse.Namespace, flags: Sequence[str]) -> list[Output]:
+    outs = []
+    for flag in flags:
+        path = getattr(args, flag.lstrip("-"))
+        if path is not None:
+            outs.append(Output(flag, path, OUTPUT_SUFFIXES[flag]))
+    return outs
+
+
+def check_walk_paths(args: argparse.Namespace) -> None:
+    """``walk``: ``--json/--log/--plot/--video`` writable files of their kind, distinct
+    from each other and from a ``--terrain`` file (a regular file of at most 1 MB)."""
+    inputs = []
+    if args.terrain.strip().lower().endswith(".toml"):
+        inputs.append(Input("--terrain", Path(args.terrain.strip())))
+    _checked(_file_outputs(args, ("--json", "--log", "--plot", "--video")), inputs)
+
+
+def check_sweep_paths(args: argparse.Namespace, db: Path) -> None:
+    """``sweep``: ``--db`` a file (or none yet) in a writable folder, ``--json`` a writable
+    ``.json`` file that is not the store, ``--out`` a folder (when it holds the store)."""
+    outputs = _file_outputs(args, ("--json",))
+    if args.db is None:
+        outputs.append(Output("--out", args.out, folder=True))
+    else:
+        _checked([Output("--db", db.parent, folder=True)])
+    _checked(outputs, [Input("--db", db, max_bytes=None, must_exist=False)])
+
+
+def check_reproduce_paths(out: Path) -> None:
+    """``reproduce``: ``--out`` a folder (made if missing) whose report files, where they
+    exist already, are files (they are replaced) and whose store is a file."""
+    from eventwalk.experiments.reproduce import REPORT_FILES, STORE_FILE
+
+    _checked([Output("--out", out, folder=True)])
+    if out.is_dir():
+        _checked([Output(f"--out {out}:", out / name) for name in REPORT_FILES],
+                 [Input("--out", out / STORE_FILE, max_bytes=None, must_exist=False)])
+
+
+def _open_store(flag: str, db: Path, warn: Callable[[str], None]) -> Any:
+    from eventwalk.experiments.store import RunStore, StoreError
+
+    try:
+        return RunStore(db, on_warning=warn)
+    except StoreError as e:
+        raise UsageError(f"{flag} {e}") from None
+
+
+# -- commands ------------------------------------------------------------------------------
+
+
+def fit_max_time(cfg: RunConfig) -> RunConfig:
+    """``cfg`` with ``sim.max_time`` raised to cover the planned walk (the CLI's walks
+    are never cut short; the library refuses a walk longer than ``sim.max_time``)."""
+    from eventwalk.control.controller import WalkingController
+
+    need = WalkingController(cfg).done_time
+    if need <= cfg.sim.max_time:
+        return cfg
+    sim = dataclasses.replace(cfg.sim, max_time=float(math.ceil(need + 1.0)))
+    return cfg.replace(sim=sim).validate()
 
 
 def cmd_walk(args: argparse.Namespace) -> int:
     from eventwalk.sim.terrain import TerrainError, parse_terrain
 
     cfg = config_from_args(args)
+    check_walk_paths(args)
     try:
         terrain = parse_terrain(args.terrain, args.height)
+        cfg = fit_max_time(cfg)
     except (TerrainError, ConfigError) as e:
         raise UsageError(str(e)) from None
-    for flag in ("json", "log", "plot", "video"):
-        _check_writable(f"--{flag}", getattr(args, flag))
 
     from eventwalk.experiments.walk import run_walk
 
@@ -178,6 +292,14 @@ def cmd_walk(args: argparse.Namespace) -> int:
         )
     except RenderUnavailable as e:
         raise UsageError(f"--video: {e}") from None
+    except ConfigError as e:
+        raise UsageError(str(e)) from None
+    except (KeyboardInterrupt, MemoryError):
+        raise
+    except Exception as e:  # the simulation or the controller broke down
+        from eventwalk.experiments.scenarios import one_line
+
+        raise RunFailed(f"the walk failed: {one_line(e)}") from None
     out: dict[str, Any] = result.to_dict()
     if args.json is not None:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
@@ -198,15 +320,16 @@ def cmd_walk(args: argparse.Namespace) -> int:
     if result.failure is not None:
         print(result.failure)
         if result.failure.startswith("diverged"):
-            return 3
-    return 0
+            print(f"eventwalk: error: the simulation {result.failure}", file=sys.stderr)
+            return EXIT_FAILED
+    return EXIT_OK
 
 
 def cmd_model(args: argparse.Namespace) -> int:
     from eventwalk.robot.model import build_mjcf, compile_model, describe
     from eventwalk.robot.params import RobotParams
 
-    _check_writable("--out", args.out)
+    _checked([Output("--out", args.out, OUTPUT_SUFFIXES["model --out"])])
     params = RobotParams()
     args.out.write_text(build_mjcf(params))
     info = describe(compile_model(params))
@@ -219,8 +342,6 @@ def cmd_model(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from eventwalk.experiments.executors import EXECUTORS
-
     modes = list(MODES) if args.mode == "all" else [args.mode]
     if args.mode != "all" and args.mode not in MODES:
         raise UsageError(f"--mode {args.mode!r} is not one of {', '.join(MODES)}, all")
@@ -229,38 +350,37 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     _check_height_flag("--stop", args.stop, 0.0, SWEEP_MAX_HEIGHT)
     if args.stop < args.start:
         raise UsageError(f"--stop {args.stop!r} is below --start {args.start!r}")
-    workers = _workers(args)
-    if args.executor not in EXECUTORS:
-        raise UsageError(f"--executor {args.executor!r} is not one of {', '.join(EXECUTORS)}")
-    if args.address is not None and args.executor != "ray":
-        raise UsageError("--address applies to --executor ray only")
-    if args.seed < 0:
-        raise UsageError(f"--seed {args.seed} is out of range [0, 2**63)")
+    executor_name, workers = _pool(args)
+    _check_seed(args.seed)
     db = args.db if args.db is not None else args.out / "sweeps.sqlite"
-    if db.is_dir():
-        raise UsageError(f"--db {db} is a folder, expected a file")
-    _check_writable("--json", args.json)
+    check_sweep_paths(args, db)
 
     from eventwalk.experiments.executors import make_executor
-    from eventwalk.experiments.reproduce import SweepProgressPrinter, sweep_modes, sweep_summary
-    from eventwalk.experiments.store import RunStore
+    from eventwalk.experiments.progress import SweepProgressPrinter
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG, platform_jobs
+    from eventwalk.experiments.progress import sweep_summary
+    from eventwalk.experiments.sweep import sweep_modes
 
-    try:
-        executor = make_executor(args.executor, workers, args.address)
-    except ConfigError as e:
-        raise UsageError(str(e)) from None
     progress = SweepProgressPrinter(sys.stderr)
+    store = _open_store("--db", db, progress.warn)
     try:
-        with RunStore(db) as store:
+        executor = make_executor(executor_name, workers, args.address)
+    except ConfigError as e:
+        store.close()
+        raise UsageError(str(e)) from None
+    run_fn, key_fn = platform_jobs(PLATFORM_CONFIG, args.seed)
+    try:
+        with store:
             results, _ = sweep_modes(
-                modes, args.start, args.increment, args.stop, executor=executor, store=store,
-                seed=args.seed, progress=progress,
+                modes, args.start, args.increment, args.stop, run_fn=run_fn, key_fn=key_fn,
+                executor=executor, store=store, progress=progress,
             )
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:
         progress.finish()
-        print(f"eventwalk: interrupted; the finished runs are stored in {db} (a rerun "
+        what = "terminated (SIGTERM)" if isinstance(e, Terminated) else "interrupted"
+        print(f"eventwalk: {what}; the finished runs are stored in {db} (a rerun "
               "resumes)", file=sys.stderr)
-        return 130
+        return EXIT_SIGTERM if isinstance(e, Terminated) else EXIT_SIGINT
     except ConfigError as e:
         progress.finish()
         raise UsageError(str(e)) from None
@@ -268,9 +388,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         progress.finish()
         from eventwalk.experiments.scenarios import one_line
 
-        print(f"eventwalk: error: a run failed: {one_line(e)} (finished runs are stored in "
-              f"{db}; a rerun resumes)", file=sys.stderr)
-        return 1
+        raise RunFailed(f"a run failed: {one_line(e)} (finished runs are stored in {db}; a "
+                        "rerun resumes)") from None
     finally:
         executor.close()
     if args.json is not None:
@@ -279,52 +398,77 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
     for m in modes:
         print(sweep_summary(results[m]))
-    return 0
+    return EXIT_OK
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
-    workers = _workers(args)
-    if args.out.exists() and not args.out.is_dir():
-        raise UsageError(f"--out {args.out} is a file, expected a folder")
-    from eventwalk.experiments.reproduce import ReproduceSettings, reproduce, stderr_progress
+    executor_name, workers = _pool(args)
+    check_reproduce_paths(args.out)
+    from eventwalk.experiments.progress import stderr_progress
+    from eventwalk.experiments.reproduce import ReproduceSettings, reproduce
+    from eventwalk.experiments.store import StoreError
+    from eventwalk.experiments.progress import sweep_summary
 
     command = "eventwalk reproduce --out " + str(args.out) + (" --quick" if args.quick else "")
-    command += f" --workers {workers}"
-    res = reproduce(
-        ReproduceSettings(out=args.out, quick=args.quick, workers=workers, command=command),
-        stderr_progress(),
-    )
-    from eventwalk.experiments.reproduce import sweep_summary
-
+    if workers is not None:
+        command += f" --workers {workers}"
+    if executor_name != "local":
+        command += f" --executor {executor_name}"
+    if args.address is not None:
+        command += f" --address {args.address}"
+    settings = ReproduceSettings(out=args.out, quick=args.quick, workers=workers,
+                                 executor=executor_name, address=args.address, command=command)
+    try:
+        res = reproduce(settings, stderr_progress())
+    except StoreError as e:
+        raise UsageError(f"--out: {e}") from None
+    except ConfigError as e:
+        raise UsageError(str(e)) from None
     for mode in res.sweeps:
         print(sweep_summary(res.sweeps[mode]))
     for mode, err in res.errors.items():
         print(f"{mode}: sweep failed: {err}")
+    for label, err in res.walk_errors.items():
+        print(f"walk {label}: failed: {err}")
     print(f"wrote {res.report} ({res.wall_time_s:.1f} s)")
-    return 0
+    if res.errors or res.walk_errors:
+        n = len(res.errors) + len(res.walk_errors)
+        raise RunFailed(f"{n} of the reproduction's sweeps and figure walks failed (see "
+                        f"{res.report})")
+    return EXIT_OK
+
+
+COMMANDS = {"walk": cmd_walk, "model": cmd_model, "sweep": cmd_sweep,
+            "reproduce": cmd_reproduce}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _on_sigterm) if in_main else None
     try:
         args = parser.parse_args(argv)
-        if args.command == "walk":
-            return cmd_walk(args)
-        if args.command == "model":
-            return cmd_model(args)
-        if args.command == "sweep":
-            return cmd_sweep(args)
-        if args.command == "reproduce":
-            return cmd_reproduce(args)
-        raise UsageError(f"unknown command {args.command}")
+        command = COMMANDS.get(args.command)
+        if command is None:
+            raise UsageError(f"unknown command {args.command}")
+        return command(args)
     except UsageError as e:
         print(f"eventwalk: error: {e}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
+    except RunFailed as e:
+        print(f"eventwalk: error: {e}", file=sys.stderr)
+        return EXIT_FAILED
+    except Terminated:
+        print("eventwalk: terminated (SIGTERM)", file=sys.stderr)
+        return EXIT_SIGTERM
     except KeyboardInterrupt:
         print("eventwalk: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_SIGINT
     except BrokenPipeError:  # output piped into e.g. head
-        return 0
+        return EXIT_OK
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

@@ -17,6 +17,7 @@ import pytest
 
 from eventwalk.config import MODES
 from eventwalk.experiments import reproduce as rep
+from eventwalk.experiments import scenarios
 from eventwalk.experiments.executors import SerialExecutor
 from eventwalk.experiments.figures import (
     plot_glide_topview,
@@ -41,6 +42,7 @@ from eventwalk.experiments.scenarios import (
     fmt_cm,
     planned_footholds,
 )
+from eventwalk.experiments.store import RunStore
 from eventwalk.experiments.sweep import SweepResult
 from eventwalk.experiments.walk import LOG_COLUMNS, PHASES, WalkLog
 
@@ -244,7 +246,7 @@ def _fake_run_fn(base: Any = None, seed: int = 0) -> Any:
 def test_reproduce_pipeline_with_fake_walks(monkeypatch: pytest.MonkeyPatch,
                                             tmp_path: Path) -> None:
     monkeypatch.setattr(rep, "logged_run", _fake_logged_run)
-    monkeypatch.setattr(rep, "platform_run_fn", _fake_run_fn)
+    monkeypatch.setattr(scenarios, "platform_run_fn", _fake_run_fn)
     settings = rep.ReproduceSettings(out=tmp_path / "o", quick=True, workers=1,
                                      increment=0.005, stop=0.03, fig9_heights=(0.01, 0.03),
                                      fig8_height=0.01, obstacle_height=0.02,
@@ -288,7 +290,9 @@ class _DyingExecutor(SerialExecutor):
 def test_figure_walks_survive_a_dead_worker(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(rep, "logged_run", _fake_logged_run)
     specs = [RunSpec("platform", m, 0.01) for m in MODES]
-    got = rep._run_logged(specs, _DyingExecutor(), PLATFORM_CONFIG, None)
+    with RunStore(":memory:") as store:
+        got, added = rep._run_logged(specs, _DyingExecutor(), PLATFORM_CONFIG, None, store)
+        assert added == 1 and len(store) == 1  # the finished walk is stored at once
     assert set(got) == set(specs)
     assert got[specs[0]].ok
     assert [got[s].error for s in specs[1:]] == [

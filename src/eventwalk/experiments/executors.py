@@ -4,13 +4,22 @@ An :class:`Executor` maps a picklable top-level function over items and yields
 ``(item, result)`` pairs as each run finishes (not in item order). At most ``workers``
 items are in flight at once; items are taken from the iterable lazily. If the consumer
 stops early or a run raises, the runs not yet started are cancelled and the local
-pool's workers are stopped, so nothing keeps running in the background.
+pool's workers are stopped, so nothing keeps running in the background. A local worker
+whose parent dies (``kill -9``) exits within a second.
+
+Ray: the workers get the ``eventwalk`` package itself through the job's ``runtime_env``
+(``py_modules``: the imported package's folder is uploaded), so a cluster needs only the
+dependencies installed; without a worker count the executor uses the cluster's CPUs.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing
+import os
+import threading
+import time
+from pathlib import Path
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Protocol, TypeVar
 
@@ -33,7 +42,10 @@ def _check_workers(workers: int) -> int:
 class Executor(Protocol):
     """Runs ``fn(item)`` for each item, yielding ``(item, result)`` as each finishes."""
 
-    workers: int
+    @property
+    def workers(self) -> int:
+        """Runs in flight at once, at most."""
+        ...
 
     def map_unordered(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]: ...
 
@@ -50,6 +62,17 @@ class SerialExecutor(Closing):
             yield item, fn(item)
 
 
+def _exit_with_parent(parent: int) -> None:
+    """In a pool worker: exit as soon as the parent process ``parent`` is gone."""
+
+    def watch() -> None:
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="eventwalk-parent-watch", daemon=True).start()
+
+
 class LocalExecutor(Closing):
     """A local process pool (``spawn`` context) of ``workers`` processes.
 
@@ -64,7 +87,10 @@ class LocalExecutor(Closing):
     def _get_pool(self) -> cf.ProcessPoolExecutor:
         if self._pool is None:
             ctx = multiprocessing.get_context("spawn")
-            self._pool = cf.ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+            self._pool = cf.ProcessPoolExecutor(
+                max_workers=self.workers, mp_context=ctx, initializer=_exit_with_parent,
+                initargs=(os.getpid(),),
+            )
         return self._pool
 
     def map_unordered(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]:
@@ -126,28 +152,44 @@ def _ray_call(fn: Callable[[Any], Any], item: Any) -> Any:
     return fn(item)
 
 
+def runtime_env() -> dict[str, Any]:
+    """The Ray ``runtime_env`` that ships this ``eventwalk`` package to the workers."""
+    import eventwalk
+
+    return {"py_modules": [str(Path(eventwalk.__file__).resolve().parent)]}
+
+
 class RayExecutor(Closing):
-    """Runs on a Ray cluster (``address``; ``None`` starts a local one), ``workers`` at once.
+    """Runs on a Ray cluster (``address``; ``None`` starts a local one), ``workers`` at once
+    (``None``: the cluster's CPUs, read when it is reached)."""
 
-    The cluster's workers must be able to import ``eventwalk`` (installed on every node).
-    """
-
-    def __init__(self, address: str | None = None, workers: int = 1) -> None:
-        self.workers = _check_workers(workers)
+    def __init__(self, address: str | None = None, workers: int | None = None) -> None:
+        if workers is not None:
+            _check_workers(workers)
         try:
             import ray
         except ImportError:
             raise ConfigError(RAY_MISSING) from None
         self._ray: Any = ray
         self.address = address
+        self._workers = workers
         self._remote: Any = None
         self._owns_ray = False
+
+    @property
+    def workers(self) -> int:
+        if self._workers is None:
+            self._ensure()
+            cpus = int(self._ray.cluster_resources().get("CPU", 1))
+            self._workers = max(1, cpus)
+        return self._workers
 
     def _ensure(self) -> Any:
         ray = self._ray
         if self._remote is None:
             if not ray.is_initialized():
-                ray.init(address=self.address, ignore_reinit_error=True)
+                ray.init(address=self.address, ignore_reinit_error=True,
+                         runtime_env=runtime_env(), log_to_driver=False)
                 self._owns_ray = True
             self._remote = ray.remote(num_cpus=1)(_ray_call)
         return self._remote
@@ -185,10 +227,13 @@ class RayExecutor(Closing):
         self._remote = None
 
 
-def make_executor(name: str, workers: int = 1, address: str | None = None) -> Executor:
-    """``local`` (a process pool; in-process for ``workers == 1``) or ``ray``."""
-    _check_workers(workers)
+def make_executor(name: str, workers: int | None = 1, address: str | None = None) -> Executor:
+    """``local`` (a process pool; in-process for ``workers == 1``; ``None``: the CPU count)
+    or ``ray`` (``None``: the cluster's CPUs)."""
+    if workers is not None:
+        _check_workers(workers)
     if name == "local":
+        workers = workers if workers is not None else (os.cpu_count() or 1)
         if address is not None:
             raise ConfigError("an address applies to the ray executor only, not 'local'")
         return SerialExecutor() if workers == 1 else LocalExecutor(workers)

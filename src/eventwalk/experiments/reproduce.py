@@ -3,17 +3,17 @@
 :func:`reproduce` runs, on one executor (local process pool or Ray):
 
 1. the figure walks with their logs: the platform drop at 3 and 7 cm and the obstacle
-   scenario, each in the three control modes (their platform results go into the store,
-   so the sweeps reuse them);
-2. the height sweep of every mode (:func:`sweep_modes`, results store ``DIR/sweeps.sqlite``:
-   a rerun, or an interrupted run started again, computes only what is missing);
+   scenario, each in the three control modes (their platform results go into the store as
+   each finishes, so the sweeps, and a rerun after an interrupt, reuse them);
+2. the height sweep of every mode (:func:`~eventwalk.experiments.sweep.sweep_modes`,
+   results store ``DIR/sweeps.sqlite``: a rerun, or an interrupted run started again,
+   computes only what is missing);
 3. a video of ``impact+glide`` at the largest height it survives;
 
 and writes Table 1 (Markdown and JSON), the figures and ``DIR/report.md`` with the command
 that made each piece, the version and the wall time. A mode whose runs raise (a controller
-under construction) is reported as such; the rest of the report is still made.
-
-:class:`SweepProgressPrinter` is the progress display of ``eventwalk sweep`` and of this.
+under construction) is reported as such (:attr:`ReproduceResult.errors`,
+:attr:`ReproduceResult.walk_errors`); the rest of the report is still made.
 """
 
 from __future__ import annotations
@@ -23,14 +23,13 @@ import os
 import platform as _platform
 import shlex
 import subprocess
-import sys
 import threading
 import time
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 from eventwalk.config import MODES, RunConfig
 from eventwalk.experiments.executors import Executor, make_executor
@@ -56,13 +55,12 @@ from eventwalk.experiments.scenarios import (
     mode_config,
     one_line,
     planned_footholds,
+    platform_jobs,
     platform_key,
-    platform_key_fn,
-    platform_run_fn,
     sweep_result,
 )
 from eventwalk.experiments.store import RunStore
-from eventwalk.experiments.sweep import SweepProgress, SweepResult, sweep_heights
+from eventwalk.experiments.sweep import ModeProgress, SweepResult, sweep_modes
 from eventwalk.sim.terrain import DEFAULT_EDGE, DEFAULT_OBSTACLE_HEIGHT, DEFAULT_OBSTACLE_X
 
 QUICK_INCREMENT = 0.005
@@ -76,131 +74,16 @@ FULL_STOP = 0.15
 FIG9_HEIGHTS = (0.03, 0.07)
 FIG8_HEIGHT = 0.03
 VIDEO_MODE = "impact+glide"
-
-
-# -- progress ------------------------------------------------------------------------------
-
-
-class SweepProgressPrinter:
-    """A progress bar on a terminal, a plain line per finished run otherwise.
-
-    Call it with each :class:`~eventwalk.experiments.sweep.SweepProgress`; call
-    :meth:`finish` after each sweep (ends the bar's line).
-    """
-
-    def __init__(self, stream: TextIO, tty: bool | None = None, width: int = 28) -> None:
-        self.stream = stream
-        self.tty = stream.isatty() if tty is None else tty
-        self.width = width
-        self._open = False
-        self._computed = 0
-        self._cached = 0
-
-    @staticmethod
-    def _status(r: Mapping[str, Any]) -> str:
-        if r.get("fell"):
-            return "fell"
-        if r.get("joint_limit"):
-            return f"joint limit ({r.get('failure_joint') or '?'})"
-        return "walked"
-
-    def __call__(self, p: SweepProgress) -> None:
-        if p.cached:
-            self._cached += 1
-        else:
-            self._computed += 1
-        status = self._status(p.result)
-        if self.tty:
-            filled = min(self.width, round(self.width * p.done / max(1, p.n_heights)))
-            bar = "#" * filled + "." * (self.width - filled)
-            line = (
-                f"\r{p.mode:<12} [{bar}] {p.done}/{p.n_heights}  h={fmt_cm(p.height_m)} cm "
-                f"{status}  ({self._computed} computed, {self._cached} stored)"
-            )
-            self.stream.write(line.ljust(110))
-            self._open = True
-        else:
-            pitch = p.result.get("max_abs_pitch_deg")
-            ptxt = "" if pitch is None else f" max|pitch|={float(pitch):.2f} deg"
-            wall = p.result.get("wall_time_s")
-            wtxt = "" if wall is None or p.cached else f" {float(wall):.1f} s"
-            src = "stored" if p.cached else "computed"
-            self.stream.write(
-                f"sweep {p.mode} h={p.height_m:.4f} m: {status}{ptxt}{wtxt} ({src}) "
-                f"[{p.done}/{p.n_heights}]\n"
-            )
-        self.stream.flush()
-
-    def note(self, text: str) -> None:
-        """A line of its own (ends an open bar first)."""
-        self.finish()
-        self.stream.write(text + "\n")
-        self.stream.flush()
-
-    def finish(self) -> None:
-        if self._open:
-            self.stream.write("\n")
-            self.stream.flush()
-        self._open = False
-        self._computed = self._cached = 0
+STORE_FILE = "sweeps.sqlite"
+REPORT_FILES = (
+    "table1.md", "table1.json", "sweep_pitch.png", "sweeps.json", "fig9_pitch_platform.png",
+    "fig11_pitch_obstacle.png", "fig8_glide_topview.png", "report.md", "summary.json",
+    "video_impact_glide.mp4",
+)
+"""The files :func:`reproduce` writes into its folder (besides :data:`STORE_FILE`)."""
 
 
 # -- sweeps ----------------------------------------------------------------------------------
-
-
-def sweep_modes(
-    modes: Sequence[str],
-    start: float,
-    increment: float,
-    stop: float,
-    *,
-    executor: Executor,
-    store: RunStore,
-    base: RunConfig = PLATFORM_CONFIG,
-    seed: int = 0,
-    progress: SweepProgressPrinter | None = None,
-    keep_going: bool = False,
-) -> tuple[dict[str, SweepResult], dict[str, str]]:
-    """The platform-drop sweep of each mode, one after the other, on ``executor``.
-
-    Returns the results and, with ``keep_going``, the one-line errors of the modes whose
-    runs raised (without it the first error propagates). Every finished run is in ``store``.
-    """
-    results: dict[str, SweepResult] = {}
-    errors: dict[str, str] = {}
-    run_fn = platform_run_fn(base, seed)
-    key_fn = platform_key_fn(base, seed)
-    for mode in modes:
-        try:
-            results[mode] = sweep_heights(
-                run_fn, mode, start, increment, stop, executor=executor, store=store,
-                key_fn=key_fn, progress=progress,
-            )
-        except Exception as e:
-            if progress is not None:
-                progress.finish()
-            if not keep_going:
-                raise
-            errors[mode] = one_line(e)
-            if progress is not None:
-                progress.note(f"sweep {mode}: a run failed: {errors[mode]}")
-            continue
-        if progress is not None:
-            progress.finish()
-    return results, errors
-
-
-def sweep_summary(res: SweepResult) -> str:
-    """One line: the answer of a sweep and how many runs it computed."""
-    if res.failure == "stop":
-        what = f"no failure up to {fmt_cm(res.runs[-1]['height_m'] if res.runs else None)} cm"
-    else:
-        kind = "fall" if res.failure == "fall" else f"joint limit ({res.failure_joint})"
-        what = f"{kind} at {fmt_cm(res.failure_height_m)} cm"
-    return (
-        f"{res.mode}: max height {fmt_cm(res.max_height_m)} cm ({what}); {len(res.runs)} runs, "
-        f"{res.n_computed} computed, {res.n_cached} from the store"
-    )
 
 
 # -- reproduce -------------------------------------------------------------------------------
@@ -212,7 +95,8 @@ class ReproduceSettings:
 
     out: Path
     quick: bool = False
-    workers: int = field(default_factory=lambda: os.cpu_count() or 1)
+    workers: int | None = field(default_factory=lambda: os.cpu_count() or 1)
+    """Parallel runs (``None`` with ``executor='ray'``: the cluster's CPUs)."""
     executor: str = "local"
     address: str | None = None
     seed: int = 0
@@ -250,8 +134,11 @@ class ReproduceResult:
     table: dict[str, Any]
     sweeps: dict[str, SweepResult]
     errors: dict[str, str]
+    """The modes whose sweep failed: the one-line error."""
     wall_time_s: float
     files: list[Path] = field(default_factory=list)
+    walk_errors: dict[str, str] = field(default_factory=dict)
+    """The figure walks that failed (by label): the one-line error."""
 
 
 def _git_state(cwd: Path) -> str:
@@ -303,23 +190,30 @@ def _run_logged(
     specs: Sequence[RunSpec],
     executor: Executor,
     base: RunConfig,
-    progress: SweepProgressPrinter | None,
-) -> dict[RunSpec, LoggedRun]:
+    progress: ModeProgress | None,
+    store: RunStore,
+) -> tuple[dict[RunSpec, LoggedRun], int]:
+    """The figure walks; each platform walk's result goes into ``store`` as it finishes
+    (returned: the runs and how many rows they added)."""
     out: dict[RunSpec, LoggedRun] = {}
     fn = partial(logged_run, base=base)
+    added = 0
     try:
         for spec, run in executor.map_unordered(fn, list(specs)):
             out[spec] = run
+            if spec.scenario == "platform" and run.ok and run.result is not None:
+                key = platform_key(spec.mode, spec.height_m, base=base, seed=spec.seed)
+                added += int(store.put(key, sweep_result(run.result)))
             _note_walk(progress, spec, run)
     except Exception as e:  # a worker died (logged_run itself never raises)
         for spec in specs:
             if spec not in out:
                 out[spec] = LoggedRun(spec, None, None, error=one_line(e))
                 _note_walk(progress, spec, out[spec])
-    return out
+    return out, added
 
 
-def _note_walk(progress: SweepProgressPrinter | None, spec: RunSpec, run: LoggedRun) -> None:
+def _note_walk(progress: ModeProgress | None, spec: RunSpec, run: LoggedRun) -> None:
     """One progress line for a finished figure walk."""
     if progress is None:
         return
@@ -388,7 +282,7 @@ class _VideoJob(threading.Thread):
         base: RunConfig,
         sweeps: Mapping[str, SweepResult],
         errors: Mapping[str, str],
-        progress: SweepProgressPrinter | None,
+        progress: ModeProgress | None,
     ) -> None:
         super().__init__(name="eventwalk-video", daemon=True)
         self.s, self.out, self.base, self.progress = s, out, base, progress
@@ -439,9 +333,9 @@ class _VideoJob(threading.Thread):
 
 def reproduce(
     settings: ReproduceSettings,
-    progress: SweepProgressPrinter | None = None,
+    progress: ModeProgress | None = None,
     *,
-    make_exec: Callable[[str, int, str | None], Executor] = make_executor,
+    make_exec: Callable[[str, int | None, str | None], Executor] = make_executor,
 ) -> ReproduceResult:
     """Run everything and write the report into ``settings.out`` (see the module doc)."""
     from eventwalk.experiments.figures import (
@@ -455,8 +349,10 @@ def reproduce(
     out = Path(s.out)
     out.mkdir(parents=True, exist_ok=True)
     base = s.base
+    executor = make_exec(s.executor, s.workers, s.address)
+    workers = executor.workers
     cmd = s.command or f"eventwalk reproduce --out {shlex.quote(str(out))}" + (
-        " --quick" if s.quick else "") + f" --workers {s.workers}"
+        " --quick" if s.quick else "") + f" --workers {workers}"
     edge_step = drop_step(base)
     obstacle_step = next(
         (fs.index for fs in planned_footholds(base)
@@ -464,36 +360,32 @@ def reproduce(
         None,
     )
     files: list[Path] = []
-    db_path = out / "sweeps.sqlite"
+    db_path = out / STORE_FILE
 
     # 1. the figure walks (logged); 2. the sweeps; 3. the video
     fig_heights = tuple(dict.fromkeys((*s.fig9_heights, s.fig8_height)))
     specs = [RunSpec("platform", m, h, s.seed) for h in fig_heights for m in MODES]
     specs += [RunSpec("obstacle", m, s.obstacle_height, s.seed) for m in MODES]
-    executor = make_exec(s.executor, s.workers, s.address)
+    run_fn, key_fn = platform_jobs(base, s.seed)
+    warn = None if progress is None else progress.note
     try:
-        with RunStore(db_path) as store:
+        with RunStore(db_path, on_warning=warn) as store:
             t0 = time.perf_counter()
-            runs = _run_logged(specs, executor, base, progress)
+            runs, seeded = _run_logged(specs, executor, base, progress, store)
             t_fig_runs = time.perf_counter() - t0
-            seeded = 0
-            for spec, run in runs.items():
-                if spec.scenario == "platform" and run.ok and run.result is not None:
-                    key = platform_key(spec.mode, spec.height_m, base=base, seed=s.seed)
-                    seeded += int(store.put(key, sweep_result(run.result)))
             t0 = time.perf_counter()
             # impact+glide first: its largest height is the video's, and the video walk
             # then runs in a thread of this process beside the other two sweeps
             order = [VIDEO_MODE] + [m for m in MODES if m != VIDEO_MODE]
             sweeps, errors = sweep_modes(
-                order[:1], 0.0, s.sweep_increment, s.sweep_stop, executor=executor,
-                store=store, base=base, seed=s.seed, progress=progress, keep_going=True,
+                order[:1], 0.0, s.sweep_increment, s.sweep_stop, run_fn=run_fn, key_fn=key_fn,
+                executor=executor, store=store, progress=progress, keep_going=True,
             )
             video = _VideoJob(s, out, base, sweeps, errors, progress)
             video.start()
             more, more_errors = sweep_modes(
-                order[1:], 0.0, s.sweep_increment, s.sweep_stop, executor=executor,
-                store=store, base=base, seed=s.seed, progress=progress, keep_going=True,
+                order[1:], 0.0, s.sweep_increment, s.sweep_stop, run_fn=run_fn, key_fn=key_fn,
+                executor=executor, store=store, progress=progress, keep_going=True,
             )
             sweeps.update(more)
             errors.update(more_errors)
@@ -558,7 +450,7 @@ def reproduce(
     inc, stop = s.sweep_increment, s.sweep_stop
     sweep_cmd = (
         f"eventwalk sweep --mode all --start 0 --increment {inc:g} --stop {stop:g} "
-        f"--workers {s.workers} --executor {s.executor}"
+        f"--workers {workers} --executor {s.executor}"
         + (f" --address {s.address}" if s.address else "")
         + f" --seed {s.seed} --db {shlex.quote(str(db_path))}"
         f" --json {shlex.quote(str(out / 'sweeps.json'))}"
@@ -643,7 +535,7 @@ def reproduce(
         ("date", time.strftime("%Y-%m-%d %H:%M:%S %Z")),
         ("wall time", f"{wall:.1f} s (figure walks {t_fig_runs:.1f} s, sweeps {t_sweeps:.1f} s, "
                       f"video {t_video:.1f} s, figures {t_figs:.1f} s)"),
-        ("executor", f"{s.executor}, {s.workers} workers"),
+        ("executor", f"{s.executor}, {workers} workers"),
         ("protocol", f"{'quick' if s.quick else 'full'}: heights 0 to {fmt_cm(stop)} cm in "
                      f"steps of {fmt_cm(inc)} cm; walk of {g.n_steps} steps "
                      f"(+ start and stop step), step {g.step_length:g} m / {g.step_time:g} s, "
@@ -689,9 +581,5 @@ def reproduce(
         "obstacle_survivors": survivors,
     }, indent=2) + "\n")
     files.append(out / "summary.json")
-    return ReproduceResult(out, report, table, sweeps, errors, wall, files)
-
-
-def stderr_progress() -> SweepProgressPrinter:
-    """The progress display on ``sys.stderr`` (a bar on a terminal)."""
-    return SweepProgressPrinter(sys.stderr)
+    walk_errors = {run.spec.label: run.error for run in runs.values() if run.error is not None}
+    return ReproduceResult(out, report, table, sweeps, errors, wall, files, walk_errors)

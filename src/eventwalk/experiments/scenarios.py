@@ -30,6 +30,7 @@ import numpy as np
 import eventwalk
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
 from eventwalk.experiments.store import run_key
+from eventwalk.experiments.sweep import KeyFn, RunFn, one_line
 from eventwalk.planning.footsteps import Footstep, plan_straight
 from eventwalk.records import FloatArray
 from eventwalk.sim.terrain import DEFAULT_EDGE, Terrain, obstacle, platform
@@ -219,6 +220,11 @@ def platform_key_fn(
     return partial(platform_key, base=base, seed=seed)
 
 
+def platform_jobs(base: RunConfig = PLATFORM_CONFIG, seed: int = 0) -> tuple[RunFn, KeyFn]:
+    """The sweep's ``run_fn`` and ``key_fn`` of the platform-drop protocol."""
+    return platform_run_fn(base, seed), platform_key_fn(base, seed)
+
+
 @dataclass(frozen=True)
 class RunSpec:
     """One walk to run with its log: scenario, mode, platform height."""
@@ -253,12 +259,6 @@ class LoggedRun:
     @property
     def fell(self) -> bool:
         return bool(self.result and self.result.get("fell"))
-
-
-def one_line(e: BaseException) -> str:
-    """``Type: message`` on one line."""
-    text = " ".join(str(e).split())
-    return f"{type(e).__name__}: {text}" if text else type(e).__name__
 
 
 def logged_run(spec: RunSpec, base: RunConfig = PLATFORM_CONFIG) -> LoggedRun:

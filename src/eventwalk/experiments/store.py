@@ -399,9 +399,9 @@ class RunStore(Closing):
             self._retry(lambda: self._db.execute(
                 "DELETE FROM claims WHERE owner = ?", (self.owner,)))
             return
-        for k in keys:
-            self._retry(lambda k=k: self._db.execute(
-                "DELETE FROM claims WHERE key = ? AND owner = ?", (k, self.owner)))
+        rows = [(k, self.owner) for k in keys]
+        self._retry(lambda: self._db.executemany(
+            "DELETE FROM claims WHERE key = ? AND owner = ?", rows))
 
     # -- the rest ---------------------------------------------------------------------
 

@@ -18,10 +18,10 @@ from __future__ import annotations
 import json
 import math
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from functools import partial
-from typing import Any
+from typing import Any, Protocol
 
 from eventwalk.config import ConfigError
 from eventwalk.experiments.executors import Executor, SerialExecutor
@@ -262,3 +262,60 @@ def sweep_heights(
         n_computed=len(results) - len(cached),
         n_cached=n_cached,
     )
+
+
+class ModeProgress(Protocol):
+    """A progress display of several sweeps (:class:`~.progress.SweepProgressPrinter`)."""
+
+    def __call__(self, p: SweepProgress) -> None: ...
+
+    def note(self, text: str) -> None: ...
+
+    def finish(self) -> None: ...
+
+
+def one_line(e: BaseException) -> str:
+    """``Type: message`` on one line."""
+    text = " ".join(str(e).split())
+    return f"{type(e).__name__}: {text}" if text else type(e).__name__
+
+
+def sweep_modes(
+    modes: Sequence[str],
+    start: float,
+    increment: float,
+    stop: float,
+    *,
+    run_fn: RunFn,
+    key_fn: KeyFn,
+    executor: Executor,
+    store: RunStore,
+    progress: ModeProgress | None = None,
+    keep_going: bool = False,
+) -> tuple[dict[str, SweepResult], dict[str, str]]:
+    """The sweep of each mode, one after the other, on ``executor``.
+
+    Returns the results and, with ``keep_going``, the one-line errors of the modes whose
+    runs raised (without it the first error propagates; an interrupt always does). Every
+    finished run is in ``store``.
+    """
+    results: dict[str, SweepResult] = {}
+    errors: dict[str, str] = {}
+    for mode in modes:
+        try:
+            results[mode] = sweep_heights(
+                run_fn, mode, start, increment, stop, executor=executor, store=store,
+                key_fn=key_fn, progress=progress,
+            )
+        except Exception as e:
+            if progress is not None:
+                progress.finish()
+            if not keep_going:
+                raise
+            errors[mode] = one_line(e)
+            if progress is not None:
+                progress.note(f"sweep {mode}: a run failed: {errors[mode]}")
+            continue
+        if progress is not None:
+            progress.finish()
+    return results, errors
