@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Install eventwalk into ./.venv (Python 3.11+), with the Debian libraries for off-screen
 # rendering (EGL) where apt-get is available. Without them everything but --video works.
+# Versions come from constraints.txt (those the README's figures were measured with).
+# EXTRAS: the extras to install (default dev; .ci/run uses dev,ray).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 PY=${PYTHON:-python3}
@@ -15,5 +17,6 @@ else
 fi
 [ -x .venv/bin/python ] || "$PY" -m venv .venv
 .venv/bin/python -m pip install -q --upgrade pip
-.venv/bin/python -m pip install -q -e '.[dev]'
-echo "install: eventwalk installed in .venv"
+EXTRAS=${EXTRAS:-dev}
+.venv/bin/python -m pip install -q -c constraints.txt -e ".[${EXTRAS}]"
+echo "install: eventwalk installed in .venv (extras ${EXTRAS}, versions of constraints.txt)"

@@ -19,7 +19,9 @@ from eventwalk.experiments.executors import (
     make_executor,
 )
 
-HAVE_RAY = importlib.util.find_spec("ray") is not None
+HAVE_RAY = importlib.util.find_spec("ray") is not None or bool(
+    os.environ.get("EVENTWALK_REQUIRE_RAY")  # CI: a missing Ray fails these tests
+)
 
 
 @pytest.fixture(scope="module")
@@ -129,3 +131,21 @@ def test_ray_executor() -> None:
             list(ex.map_unordered(boom, range(5)))
     finally:
         ray.shutdown()
+
+
+@pytest.mark.skipif(not HAVE_RAY, reason="ray is not installed")
+def test_ray_ships_the_package_and_uses_the_cluster_cpus() -> None:
+    import ray
+
+    from eventwalk.experiments.executors import runtime_env
+    from eventwalk.experiments.scenarios import fmt_cm
+
+    assert not ray.is_initialized()
+    with RayExecutor() as ex:  # starts its own local cluster
+        assert ex.workers == int(ray.cluster_resources()["CPU"]) >= 1
+        env = ray.get_runtime_context().runtime_env
+        assert env.get("py_modules"), env  # eventwalk itself goes to the workers
+        out = dict(ex.map_unordered(fmt_cm, [0.034, 0.1]))
+    assert out == {0.034: "3.4", 0.1: "10"}
+    assert not ray.is_initialized()  # the executor that started Ray shuts it down
+    assert runtime_env()["py_modules"][0].endswith("eventwalk")

@@ -161,7 +161,8 @@ def runtime_env() -> dict[str, Any]:
 
 class RayExecutor(Closing):
     """Runs on a Ray cluster (``address``; ``None`` starts a local one), ``workers`` at once
-    (``None``: the cluster's CPUs, read when it is reached)."""
+    (``None``: the cluster's CPUs). The cluster is reached at once: an address that does
+    not answer is a :class:`~eventwalk.config.ConfigError` before any work."""
 
     def __init__(self, address: str | None = None, workers: int | None = None) -> None:
         if workers is not None:
@@ -175,6 +176,12 @@ class RayExecutor(Closing):
         self._workers = workers
         self._remote: Any = None
         self._owns_ray = False
+        try:
+            self._ensure()
+        except Exception as e:  # ray raises ValueError, ConnectionError, RuntimeError...
+            where = "a local Ray" if address is None else f"the Ray cluster at {address!r}"
+            text = " ".join(str(e).split())[:200]
+            raise ConfigError(f"cannot start or reach {where}: {text}") from None
 
     @property
     def workers(self) -> int:

@@ -347,9 +347,9 @@ def reproduce(
     t_start = time.perf_counter()
     s = settings
     out = Path(s.out)
-    out.mkdir(parents=True, exist_ok=True)
     base = s.base
     executor = make_exec(s.executor, s.workers, s.address)
+    out.mkdir(parents=True, exist_ok=True)
     workers = executor.workers
     cmd = s.command or f"eventwalk reproduce --out {shlex.quote(str(out))}" + (
         " --quick" if s.quick else "") + f" --workers {workers}"
