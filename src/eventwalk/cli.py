@@ -71,6 +71,13 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
+def _path_arg(text: str) -> Path:
+    """A path flag's value (not empty: ``Path('')`` would be the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("empty path")
+    return Path(text)
+
+
 def _add_walk_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--mode", default="normal", help=f"control mode: {', '.join(MODES)}")
     p.add_argument(
@@ -93,14 +100,14 @@ def build_parser() -> argparse.ArgumentParser:
 
     walk = sub.add_parser("walk", help="simulate one walk")
     _add_walk_flags(walk)
-    walk.add_argument("--json", type=Path, help="write the result object here")
-    walk.add_argument("--log", type=Path, help="write the per-cycle time series (CSV) here")
-    walk.add_argument("--plot", type=Path, help="write a PNG of the walk here")
-    walk.add_argument("--video", type=Path, help="write an MP4 (off-screen rendering) here")
+    walk.add_argument("--json", type=_path_arg, help="write the result object here")
+    walk.add_argument("--log", type=_path_arg, help="write the per-cycle time series (CSV) here")
+    walk.add_argument("--plot", type=_path_arg, help="write a PNG of the walk here")
+    walk.add_argument("--video", type=_path_arg, help="write an MP4 (off-screen rendering) here")
     walk.add_argument("--view", action="store_true", help="MuJoCo's interactive viewer")
 
     model = sub.add_parser("model", help="write the generated MuJoCo model (MJCF)")
-    model.add_argument("--out", type=Path, required=True, help="the MJCF file to write")
+    model.add_argument("--out", type=_path_arg, required=True, help="the MJCF file to write")
 
     sweep = sub.add_parser("sweep", help="the platform-height sweep of a mode (Table 1)")
     sweep.add_argument("--mode", default="all", help=f"{', '.join(MODES)} or all")
@@ -109,15 +116,15 @@ def build_parser() -> argparse.ArgumentParser:
                        help="height step [m], 0.0001..0.3")
     sweep.add_argument("--stop", type=float, default=0.15, help="last height [m], start..0.3")
     _add_pool_flags(sweep)
-    sweep.add_argument("--out", type=Path, default=Path("out"),
+    sweep.add_argument("--out", type=_path_arg, default=Path("out"),
                        help="output folder (default out/)")
-    sweep.add_argument("--db", type=Path, default=None,
+    sweep.add_argument("--db", type=_path_arg, default=None,
                        help="results store (default <out>/sweeps.sqlite)")
-    sweep.add_argument("--json", type=Path, help="write the sweep result here")
+    sweep.add_argument("--json", type=_path_arg, help="write the sweep result here")
     sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, 0..2**63-1")
 
     rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
-    rep.add_argument("--out", type=Path, required=True, help="output folder (report.md)")
+    rep.add_argument("--out", type=_path_arg, required=True, help="output folder (report.md)")
     rep.add_argument("--quick", action="store_true",
                      help="0.5 cm increments up to 10 cm (a few minutes)")
     _add_pool_flags(rep)
@@ -214,12 +221,12 @@ def check_walk_paths(args: argparse.Namespace) -> None:
 def check_sweep_paths(args: argparse.Namespace, db: Path) -> None:
     """``sweep``: ``--db`` a file (or none yet) in a writable folder, ``--json`` a writable
     ``.json`` file that is not the store, ``--out`` a folder (when it holds the store)."""
-    outputs = _file_outputs(args, ("--json",))
     if args.db is None:
-        outputs.append(Output("--out", args.out, folder=True))
+        _checked([Output("--out", args.out, folder=True)])
     else:
         _checked([Output("--db", db.parent, folder=True)])
-    _checked(outputs, [Input("--db", db, max_bytes=None, must_exist=False)])
+    _checked(_file_outputs(args, ("--json",)),
+             [Input("--db", db, max_bytes=None, must_exist=False)])
 
 
 def check_reproduce_paths(out: Path) -> None:

@@ -127,9 +127,10 @@ def check_output(out: Output) -> Path:
         raise PathError(f"{flag} {shown}: is a folder, expected a file")
     if p.exists() and not p.is_file():
         raise PathError(f"{flag} {shown}: is not a regular file (a FIFO or a device)")
-    if out.suffixes and p.suffix.lower() not in out.suffixes:
+    suffix = shown.suffix.lower()  # of the name given (a link's target may differ)
+    if out.suffixes and suffix not in out.suffixes:
         raise PathError(
-            f"{flag} {shown}: unknown extension {p.suffix or '(none)'!r}, expected "
+            f"{flag} {shown}: unknown extension {shown.suffix or '(none)'!r}, expected "
             f"{' or '.join(out.suffixes)}"
         )
     if not p.parent.is_dir():
@@ -148,7 +149,10 @@ def check_input(inp: Input) -> Path:
     p = _absolute(shown)
     try:
         st = os.stat(p)
-    except FileNotFoundError:
+    except (FileNotFoundError, NotADirectoryError):
+        blocker = _first_file_on_the_way(p)
+        if blocker is not None:
+            raise PathError(f"{flag} {shown}: {blocker} is a file, not a folder") from None
         if not inp.must_exist:
             return p
         raise PathError(f"{flag} {shown}: not found") from None
