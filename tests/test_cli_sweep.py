@@ -16,7 +16,6 @@ from typing import Any
 import pytest
 
 from eventwalk import cli
-from eventwalk.experiments import reproduce as rep
 from eventwalk.experiments import scenarios
 from eventwalk.experiments.progress import SweepProgressPrinter
 from eventwalk.experiments.sweep import SweepProgress

@@ -363,9 +363,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     check_sweep_paths(args, db)
 
     from eventwalk.experiments.executors import make_executor
-    from eventwalk.experiments.progress import SweepProgressPrinter
+    from eventwalk.experiments.progress import SweepProgressPrinter, sweep_summary
     from eventwalk.experiments.scenarios import PLATFORM_CONFIG, platform_jobs
-    from eventwalk.experiments.progress import sweep_summary
     from eventwalk.experiments.sweep import sweep_modes
 
     progress = SweepProgressPrinter(sys.stderr)
@@ -411,10 +410,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 def cmd_reproduce(args: argparse.Namespace) -> int:
     executor_name, workers = _pool(args)
     check_reproduce_paths(args.out)
-    from eventwalk.experiments.progress import stderr_progress
+    from eventwalk.experiments.progress import stderr_progress, sweep_summary
     from eventwalk.experiments.reproduce import ReproduceSettings, reproduce
     from eventwalk.experiments.store import StoreError
-    from eventwalk.experiments.progress import sweep_summary
 
     command = "eventwalk reproduce --out " + str(args.out) + (" --quick" if args.quick else "")
     if workers is not None:

@@ -19,8 +19,8 @@ import multiprocessing
 import os
 import threading
 import time
-from pathlib import Path
 from collections.abc import Callable, Iterable, Iterator
+from pathlib import Path
 from typing import Any, Protocol, TypeVar
 
 from eventwalk.closing import Closing
