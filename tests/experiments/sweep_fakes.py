@@ -103,3 +103,32 @@ def boom(x: int) -> int:
         raise ValueError("boom at 3")
     time.sleep(0.05)
     return x
+
+
+def fake_logged_run(spec: Any, base: Any = None) -> Any:
+    """The figure walks of ``test_reproduce`` (fake logs), picklable by this module's name."""
+    from test_reproduce import _fake_logged_run
+
+    return _fake_logged_run(spec, base)
+
+
+def drive_cli(argv: list[str]) -> int:
+    """``eventwalk argv`` with fake runs, for tests that run the CLI in a subprocess.
+
+    The sweeps' runs are :func:`fake_run` (``FAKE_DELAY`` seconds each, logged to the file
+    ``FAKE_CALLS``), the figure walks :func:`fake_logged_run`.
+    """
+    from functools import partial
+
+    from eventwalk import cli
+    from eventwalk.experiments import reproduce, scenarios
+
+    calls = os.environ.get("FAKE_CALLS")
+    delay = float(os.environ.get("FAKE_DELAY", "0"))
+
+    def run_fn(base: Any = None, seed: int = 0) -> Any:
+        return partial(fake_run, calls=calls, delay=delay)
+
+    scenarios.platform_run_fn = run_fn  # type: ignore[assignment]
+    reproduce.logged_run = fake_logged_run  # type: ignore[assignment]
+    return cli.main(argv)
