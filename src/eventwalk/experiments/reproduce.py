@@ -25,13 +25,14 @@ import shlex
 import subprocess
 import threading
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
 from typing import Any
 
 from eventwalk.config import MODES, RunConfig
+from eventwalk.experiments import report_sections as sections
 from eventwalk.experiments.executors import Executor, make_executor
 from eventwalk.experiments.report import (
     ReportDoc,
@@ -52,7 +53,6 @@ from eventwalk.experiments.scenarios import (
     fmt_cm,
     ground_steps_after_drop,
     logged_run,
-    mode_config,
     one_line,
     planned_footholds,
     platform_jobs,
@@ -165,27 +165,6 @@ def _mujoco_version() -> str:
         return "unknown"
 
 
-def _walk_command(
-    spec: RunSpec, base: RunConfig, path: Path, flag: str = "--plot"
-) -> str | None:
-    """The ``eventwalk walk`` line that runs the same walk (writing ``flag path``), if the
-    CLI's flags can express ``base``."""
-    from eventwalk.config import GaitConfig
-
-    g = base.gait
-    cli = RunConfig(
-        mode=spec.mode,
-        gait=GaitConfig(n_steps=g.n_steps, step_length=g.step_length, step_time=g.step_time),
-    )
-    if cli != mode_config(spec.mode, base):
-        return None
-    return (
-        f"eventwalk walk --mode {spec.mode} --terrain {spec.scenario} "
-        f"--height {spec.height_m:g} --steps {g.n_steps} --step-length {g.step_length:g} "
-        f"--step-time {g.step_time:g} --seed {spec.seed} {flag} {shlex.quote(str(path))}"
-    )
-
-
 def _run_logged(
     specs: Sequence[RunSpec],
     executor: Executor,
@@ -227,44 +206,6 @@ def _note_walk(progress: ModeProgress | None, spec: RunSpec, run: LoggedRun) -> 
             f"{r['max_abs_pitch_deg']:.2f} deg, {r['wall_time_s']:.1f} s"
         )
     progress.note(f"walk {spec.label}: {what}")
-
-
-def _phase_counts(run: LoggedRun) -> dict[str, int]:
-    from eventwalk.experiments.walk import PHASES, WalkLog
-
-    if run.log is None:
-        return {}
-    code = WalkLog(run.log).column("phase").astype(int)
-    return {p: int((code == i).sum()) for i, p in enumerate(PHASES)}
-
-
-def _touchdowns_text(run: LoggedRun, steps: Iterable[int]) -> str:
-    from eventwalk.experiments.figures import touchdown
-
-    if run.result is None:
-        return "-"
-    parts = []
-    for k in steps:
-        td = touchdown(run.result, k)
-        if td is None:
-            parts.append(f"step {k}: no touchdown")
-        else:
-            t, kind, glide = td
-            g = f", glide {glide:.3f} s" if glide > 0 else ""
-            parts.append(f"step {k}: {kind} at {t:.3f} s{g}")
-    return "; ".join(parts)
-
-
-def _run_line(run: LoggedRun) -> str:
-    if run.error is not None:
-        return f"run failed: {run.error}"
-    assert run.result is not None
-    r = run.result
-    status = "fell" if r["fell"] else ("joint limit" if r["joint_limit"] else "walked")
-    return (
-        f"{status}, {r['steps_completed']} steps, {r['distance_m']:.2f} m, "
-        f"max abs pitch {r['max_abs_pitch_deg']:.2f} deg"
-    )
 
 
 class _VideoJob(threading.Thread):
@@ -314,7 +255,7 @@ class _VideoJob(threading.Thread):
             return
         vpath = out / "video_impact_glide.mp4"
         vspec = RunSpec("platform", VIDEO_MODE, vh, s.seed, str(vpath))
-        wc = _walk_command(vspec, self.base, vpath, "--video")
+        wc = sections.walk_command(vspec, self.base, vpath, "--video")
         if wc is not None:
             self.alone.append(wc)
         if self.progress is not None:
@@ -324,11 +265,11 @@ class _VideoJob(threading.Thread):
             self.text = f"Not made: the walk failed ({vrun.error})."
         elif vrun.video_error is not None:
             self.text = (f"Not made: rendering is unavailable here ({vrun.video_error}). "
-                         f"The walk itself: {_run_line(vrun)}.")
+                         f"The walk itself: {sections.run_line(vrun)}.")
         else:
             self.files.append(vpath.name)
             self.text = (f"{VIDEO_MODE} at {fmt_cm(vh)} cm, the largest height it survives in "
-                         f"this sweep: {_run_line(vrun)}.")
+                         f"this sweep: {sections.run_line(vrun)}.")
 
 
 def reproduce(
@@ -448,82 +389,21 @@ def reproduce(
 
     # the report
     inc, stop = s.sweep_increment, s.sweep_stop
-    sweep_cmd = (
-        f"eventwalk sweep --mode all --start 0 --increment {inc:g} --stop {stop:g} "
-        f"--workers {workers} --executor {s.executor}"
-        + (f" --address {s.address}" if s.address else "")
-        + f" --seed {s.seed} --db {shlex.quote(str(db_path))}"
-        f" --json {shlex.quote(str(out / 'sweeps.json'))}"
-    )
-    table_body = table1_markdown(table)
-    table_body += (
-        f"\n{n_rows} runs are in the store; {seeded} of them were added by this reproduction's "
-        "figure walks (the same walks, so the sweeps reuse them).\n"
-    )
-    if errors:
-        table_body += "\nModes whose sweep could not run: " + "; ".join(
-            f"{m}: {e}" for m, e in errors.items()) + "\n"
+    sweep_cmd = sections.sweep_command(inc, stop, workers, s.executor, s.address, s.seed,
+                                       db_path, out / "sweeps.json")
+    table_body = sections.table_section(table, n_rows, seeded, errors)
     walks_alone: dict[str, list[str]] = {}
     for spec in specs:
         name = f"walk_{spec.scenario}_{fmt_cm(spec.height_m)}cm_{spec.mode}.png"
-        wc = _walk_command(spec, base, out / name)
+        wc = sections.walk_command(spec, base, out / name)
         if wc is not None:
             walks_alone.setdefault(spec.scenario, []).append(wc)
-
-    def pitch_body(fig: Any, scenario: str, hs: Sequence[float]) -> str:
-        lines = ["| run | result | touchdowns | end of SSP at the edge [s] | impact / glide "
-                 "cycles |", "| --- | --- | --- | --- | --- |"]
-        td_steps = obst_steps if scenario == "obstacle" else edge_steps
-        for h in hs:
-            for m in MODES:
-                run = runs[RunSpec(scenario, m, h, s.seed)]
-                label = f"{m} @ {fmt_cm(h)} cm"
-                t_end = fig.ssp_end.get(label)
-                pc = _phase_counts(run)
-                lines.append(
-                    f"| {label} | {_run_line(run)} | {_touchdowns_text(run, td_steps)} | "
-                    f"{'-' if t_end is None else f'{t_end:.3f}'} | "
-                    f"{pc.get('impact', 0)} / {pc.get('glide', 0)} |"
-                )
-        shown = ", ".join(fig.shown) or "none"
-        omitted = "; ".join(f"{k}: {v}" for k, v in fig.omitted.items()) or "none"
-        return (
-            "Pitch is the controller's IMU estimate (log column `pitch_deg`); the end of the "
-            f"SSP of step {edge_step} (the step over the edge) is taken from the log's `phase` "
-            "and `step` columns, touchdowns from the controller's events.\n\n"
-            + "\n".join(lines) + f"\n\nDrawn: {shown}. Left out: {omitted}.\n"
-        )
-
-    survivors = [
-        m for m in MODES
-        if (r := runs[RunSpec("obstacle", m, s.obstacle_height, s.seed)]).ok and not r.fell
-    ]
-    obstacle_body = (
-        f"Terrain `obstacle`: the platform ({fmt_cm(s.obstacle_height)} cm, above the paper's "
-        "3.4 cm limit of the normal control), then a "
-        f"{fmt_cm(DEFAULT_OBSTACLE_HEIGHT)} cm box on the ground under step "
-        f"{obstacle_step}'s foothold: a late contact at step {edge_step}, then an early one "
-        f"at step {obstacle_step}.\n\n"
-    ) + pitch_body(fig11, "obstacle", [s.obstacle_height]) + (
-        f"\nModes that survive the obstacle scenario: {', '.join(survivors) or 'none'} "
-        "(paper: only impact+glide).\n"
-    )
-    glide_body = (
-        f"impact+glide at {fmt_cm(s.fig8_height)} cm, normal beside it for the same time window. "
-        f"{fig8.note}.\n"
-    )
-    all_cycles = {m: _phase_counts(runs[RunSpec("platform", m, s.fig8_height, s.seed)])
-                  for m in MODES}
-    phase_lines = [f"| mode (platform {fmt_cm(s.fig8_height)} cm) | DSP | SSP | impact | glide |",
-                   "| --- | --- | --- | --- | --- |"]
-    for m, pc in all_cycles.items():
-        phase_lines.append(f"| {m} | {pc.get('DSP', 0)} | {pc.get('SSP', 0)} | "
-                           f"{pc.get('impact', 0)} | {pc.get('glide', 0)} |")
-    phase_body = (
-        "Control cycles spent in each phase of the controller's log. Modes with no impact or "
-        "glide cycles behave like `normal` (the event phases did not run).\n\n"
-        + "\n".join(phase_lines) + "\n"
-    )
+    fig9_body = sections.pitch_section(fig9, runs, "platform", s.fig9_heights, s.seed,
+                                       edge_steps, edge_step)
+    obstacle_body, survivors = sections.obstacle_section(
+        fig11, runs, s.obstacle_height, s.seed, obst_steps, edge_step, obstacle_step)
+    glide_body = sections.glide_section(s.fig8_height, fig8)
+    phase_body = sections.phase_section(runs, s.fig8_height, s.seed)
     wall = time.perf_counter() - t_start
     g = base.gait
     facts = [
@@ -552,7 +432,7 @@ def reproduce(
         ),
         ReportPiece(
             "Fig. 9: upper-body pitch, 3 cm and 7 cm drop",
-            pitch_body(fig9, "platform", s.fig9_heights), cmd,
+            fig9_body, cmd,
             images=[fig9.path.name], alone=walks_alone.get("platform", []),
         ),
         ReportPiece(
