@@ -40,7 +40,7 @@ def _plain(obj: Any, path: list[Any], nonfinite: list[list[Any]]) -> Any:
     if isinstance(obj, float):
         if math.isfinite(obj):
             return obj
-        nonfinite.append([path, repr(obj)])
+        nonfinite.append([path, "nan" if math.isnan(obj) else ("inf" if obj > 0 else "-inf")])
         return None
     return _plain(_json_default(obj), path, nonfinite)
 
