@@ -116,36 +116,21 @@ def test_ray_missing_is_a_one_line_error(monkeypatch: pytest.MonkeyPatch) -> Non
 
 
 @pytest.mark.skipif(not HAVE_RAY, reason="ray is not installed")
-def test_ray_executor() -> None:
-    import ray
-
-    here = os.path.dirname(os.path.abspath(__file__))
-    src = os.path.join(os.path.dirname(os.path.dirname(here)), "src")
-    # the Ray workers import the test helpers and eventwalk by name
-    ray.init(num_cpus=2, runtime_env={"env_vars": {"PYTHONPATH": os.pathsep.join([here, src])}})
-    try:
-        with RayExecutor(workers=2) as ex:
-            out = list(ex.map_unordered(square, range(5)))
-        assert sorted(out) == [(i, i * i) for i in range(5)]
-        with RayExecutor(workers=2) as ex, pytest.raises(ValueError, match="boom at 3"):
-            list(ex.map_unordered(boom, range(5)))
-    finally:
-        ray.shutdown()
-
-
-@pytest.mark.skipif(not HAVE_RAY, reason="ray is not installed")
 def test_ray_ships_the_package_and_uses_the_cluster_cpus() -> None:
     import ray
 
     from eventwalk.experiments.executors import runtime_env
-    from eventwalk.experiments.scenarios import fmt_cm
+    from eventwalk.experiments.scenarios import fmt_cm, mode_config
 
     assert not ray.is_initialized()
     with RayExecutor() as ex:  # starts its own local cluster
         assert ex.workers == int(ray.cluster_resources()["CPU"]) >= 1
         env = ray.get_runtime_context().runtime_env
         assert env.get("py_modules"), env  # eventwalk itself goes to the workers
-        out = dict(ex.map_unordered(fmt_cm, [0.034, 0.1]))
-    assert out == {0.034: "3.4", 0.1: "10"}
+        out = dict(ex.map_unordered(fmt_cm, [0.034, 0.1, 0.2, 0.0, 0.05]))
+        # a run that raises: the error comes back, the runs not started are cancelled
+        with pytest.raises(ConfigError, match="mode 'fast' is not one of"):
+            list(ex.map_unordered(mode_config, ["normal", "fast", "impact"]))
+    assert out == {0.034: "3.4", 0.1: "10", 0.2: "20", 0.0: "0", 0.05: "5"}
     assert not ray.is_initialized()  # the executor that started Ray shuts it down
     assert runtime_env()["py_modules"][0].endswith("eventwalk")
