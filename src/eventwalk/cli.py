@@ -22,6 +22,8 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
+from eventwalk.config_command import add_config_command, cmd_config
+from eventwalk.config_file import add_config_argument, config_of_args
 from eventwalk.paths import Input, Output, PathError, check_paths
 
 # config field -> the flag that sets it, so errors name what the user typed
@@ -46,6 +48,7 @@ OUTPUT_SUFFIXES = {
     "--log": (".csv",),
     "--plot": (".png", ".pdf", ".svg"),
     "--video": (".mp4",),
+    "--rerun": (".rrd",),
     "model --out": (".xml", ".mjcf"),
 }
 
@@ -79,19 +82,36 @@ def _path_arg(text: str) -> Path:
 
 
 def _add_walk_flags(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--mode", default="normal", help=f"control mode: {', '.join(MODES)}")
+    # the config flags default to None: unset, the --config file's value (or the default)
+    p.add_argument("--mode", default=None,
+                   help=f"control mode: {', '.join(MODES)} (default {RunConfig.mode})")
     p.add_argument(
         "--terrain", default="flat", help="flat, platform, obstacle or a PATH.toml of boxes"
     )
     p.add_argument("--height", type=float, default=None, help="platform height [m], 0..0.3")
-    p.add_argument("--steps", type=int, default=GaitConfig.n_steps, help="walking steps, 1..500")
-    p.add_argument(
-        "--step-length", type=float, default=GaitConfig.step_length, help="[m], -0.3..0.6"
-    )
-    p.add_argument(
-        "--step-time", type=float, default=GaitConfig.step_time, help="DSP + SSP [s], 0.3..3"
-    )
+    p.add_argument("--steps", type=int, default=None,
+                   help=f"walking steps, 1..500 (default {GaitConfig.n_steps})")
+    p.add_argument("--step-length", type=float, default=None,
+                   help=f"[m], -0.3..0.6 (default {GaitConfig.step_length:g})")
+    p.add_argument("--step-time", type=float, default=None,
+                   help=f"DSP + SSP [s], 0.3..3 (default {GaitConfig.step_time:g})")
     p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, 0..2**63-1")
+    add_config_argument(p)
+
+
+def _add_view_flags(p: argparse.ArgumentParser) -> None:
+    """``--view [native|web|auto]``, ``--rerun PATH.rrd``, ``--rerun-spawn``."""
+    p.add_argument(
+        "--view", nargs="?", const="auto", default=None, metavar="MODE",
+        help="watch the walk live: native (a window), web (MuJoCo's browser viewer: open the "
+        "printed URL) or auto (native where there is a display; the default of a bare "
+        "--view); the view stays open after the walk until closed",
+    )  # fmt: skip
+    p.add_argument("--rerun", type=_path_arg, default=None, metavar="PATH.rrd",
+                   help="write a Rerun recording (3-D robot and the log's series) here; "
+                   "needs pip install 'eventwalk[rerun]'")
+    p.add_argument("--rerun-spawn", action="store_true",
+                   help="stream the recording to a Rerun viewer started for it (needs a display)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -104,10 +124,11 @@ def build_parser() -> argparse.ArgumentParser:
     walk.add_argument("--log", type=_path_arg, help="write the per-cycle time series (CSV) here")
     walk.add_argument("--plot", type=_path_arg, help="write a PNG of the walk here")
     walk.add_argument("--video", type=_path_arg, help="write an MP4 (off-screen rendering) here")
-    walk.add_argument("--view", action="store_true", help="MuJoCo's interactive viewer")
+    _add_view_flags(walk)
 
     model = sub.add_parser("model", help="write the generated MuJoCo model (MJCF)")
     model.add_argument("--out", type=_path_arg, required=True, help="the MJCF file to write")
+    add_config_argument(model)  # its [robot] tables
 
     sweep = sub.add_parser("sweep", help="the platform-height sweep of a mode (Table 1)")
     sweep.add_argument("--mode", default="all", help=f"{', '.join(MODES)} or all")
@@ -122,12 +143,15 @@ def build_parser() -> argparse.ArgumentParser:
                        help="results store (default <out>/sweeps.sqlite)")
     sweep.add_argument("--json", type=_path_arg, help="write the sweep result here")
     sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, 0..2**63-1")
+    add_config_argument(sweep)
 
     rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
     rep.add_argument("--out", type=_path_arg, required=True, help="output folder (report.md)")
     rep.add_argument("--quick", action="store_true",
                      help="0.5 cm increments up to 10 cm (a few minutes)")
     _add_pool_flags(rep)
+    add_config_argument(rep)
+    add_config_command(sub)
     return parser
 
 
@@ -172,20 +196,23 @@ def _check_height_flag(flag: str, value: float, lo: float, hi: float) -> None:
 
 
 def config_from_args(args: argparse.Namespace) -> RunConfig:
-    """The run configuration the walk flags ask for (validated)."""
-    if args.mode not in MODES:
+    """The run configuration of ``walk``: the ``--config`` file (or the defaults) with the
+    flags given on the command line over it (validated)."""
+    if args.mode is not None and args.mode not in MODES:
         raise UsageError(f"--mode {args.mode!r} is not one of {', '.join(MODES)}")
     _check_seed(args.seed)
-    gait = dataclasses.replace(
-        GaitConfig(), n_steps=args.steps, step_length=args.step_length, step_time=args.step_time
-    )
-    cfg = RunConfig(mode=args.mode, gait=gait)
+    base = config_of_args(args, RunConfig())  # a bad file: ConfigError naming it
+    flags = {"n_steps": args.steps, "step_length": args.step_length,
+             "step_time": args.step_time}
+    gait = dataclasses.replace(base.gait, **{k: v for k, v in flags.items() if v is not None})
+    cfg = base.replace(mode=args.mode or base.mode, gait=gait)
     try:
         cfg.validate()
     except ConfigError as e:
         msg = str(e)
         for fieldname, flag in FLAG_OF_FIELD.items():
-            msg = msg.replace(fieldname + " ", flag + " ")
+            if flags[fieldname.split(".")[1]] is not None:
+                msg = msg.replace(fieldname + " ", flag + " ")
         raise UsageError(msg) from None
     return cfg
 
@@ -209,13 +236,19 @@ def _file_outputs(args: argparse.Namespace, flags: Sequence[str]) -> list[Output
     return outs
 
 
+def _config_input(args: argparse.Namespace) -> list[Input]:
+    config = getattr(args, "config", None)
+    return [] if config is None else [Input("--config", config)]
+
+
 def check_walk_paths(args: argparse.Namespace) -> None:
-    """``walk``: ``--json/--log/--plot/--video`` writable files of their kind, distinct
-    from each other and from a ``--terrain`` file (a regular file of at most 1 MB)."""
-    inputs = []
+    """``walk``: ``--json/--log/--plot/--video/--rerun`` writable files of their kind,
+    distinct from each other and from a ``--terrain`` or ``--config`` file (regular files
+    of at most 1 MB)."""
+    inputs = _config_input(args)
     if args.terrain.strip().lower().endswith(".toml"):
         inputs.append(Input("--terrain", Path(args.terrain.strip())))
-    _checked(_file_outputs(args, ("--json", "--log", "--plot", "--video")), inputs)
+    _checked(_file_outputs(args, ("--json", "--log", "--plot", "--video", "--rerun")), inputs)
 
 
 def check_sweep_paths(args: argparse.Namespace, db: Path) -> None:
@@ -226,15 +259,15 @@ def check_sweep_paths(args: argparse.Namespace, db: Path) -> None:
     else:
         _checked([Output("--db", db.parent, folder=True)])
     _checked(_file_outputs(args, ("--json",)),
-             [Input("--db", db, max_bytes=None, must_exist=False)])
+             [Input("--db", db, max_bytes=None, must_exist=False), *_config_input(args)])
 
 
-def check_reproduce_paths(out: Path) -> None:
+def check_reproduce_paths(args: argparse.Namespace, out: Path) -> None:
     """``reproduce``: ``--out`` a folder (made if missing) whose report files, where they
     exist already, are files (they are replaced) and whose store is a file."""
     from eventwalk.experiments.reproduce import REPORT_FILES, STORE_FILE
 
-    _checked([Output("--out", out, folder=True)])
+    _checked([Output("--out", out, folder=True)], _config_input(args))
     if out.is_dir():
         _checked([Output(f"--out {out}:", out / name) for name in REPORT_FILES],
                  [Input("--out", out / STORE_FILE, max_bytes=None, must_exist=False)])
@@ -277,14 +310,8 @@ def cmd_walk(args: argparse.Namespace) -> int:
 
     from eventwalk.experiments.walk import run_walk
 
-    viewer = None
-    if args.view:
-        from eventwalk.sim.viewer import ViewerUnavailable, open_viewer
-
-        try:
-            viewer = open_viewer()
-        except ViewerUnavailable as e:
-            raise UsageError(f"--view: {e}") from None
+    viewer = open_view(args.view)
+    recording = open_rerun(args.rerun, args.rerun_spawn, cfg, terrain)
     from eventwalk.sim.render import RenderUnavailable
 
     try:
@@ -296,7 +323,10 @@ def cmd_walk(args: argparse.Namespace) -> int:
             video_path=args.video,
             viewer=viewer,
             height_m=args.height or 0.0,
+            observers=[recording] if recording is not None else [],
         )
+        if recording is not None and log is not None:
+            recording.finish(log, result.events)
     except RenderUnavailable as e:
         raise UsageError(f"--video: {e}") from None
     except ConfigError as e:
@@ -307,6 +337,9 @@ def cmd_walk(args: argparse.Namespace) -> int:
         from eventwalk.experiments.scenarios import one_line
 
         raise RunFailed(f"the walk failed: {one_line(e)}") from None
+    finally:
+        if recording is not None:
+            recording.close()
     out: dict[str, Any] = result.to_dict()
     if args.json is not None:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
@@ -326,26 +359,100 @@ def cmd_walk(args: argparse.Namespace) -> int:
     )
     if result.failure is not None:
         print(result.failure)
-        if result.failure.startswith("diverged"):
-            print(f"eventwalk: error: the simulation {result.failure}", file=sys.stderr)
-            return EXIT_FAILED
+    if viewer is not None:
+        if viewer.is_open:
+            print("eventwalk: the walk is over; close the viewer (or Ctrl-C) to exit",
+                  file=sys.stderr)
+        viewer.hold()
+        viewer.close()
+    if result.failure is not None and result.failure.startswith("diverged"):
+        print(f"eventwalk: error: the simulation {result.failure}", file=sys.stderr)
+        return EXIT_FAILED
     return EXIT_OK
+
+
+def open_view(mode: str | None) -> Any:
+    """The ``--view`` callback (:class:`~eventwalk.sim.viewer.SimViewer`), or None."""
+    if mode is None:
+        return None
+    from eventwalk.sim.viewer import VIEW_MODES, ViewerUnavailable, open_viewer
+
+    if mode not in VIEW_MODES:
+        raise UsageError(f"--view {mode!r} is not one of {', '.join(VIEW_MODES)}")
+    try:
+        return open_viewer(mode)
+    except ViewerUnavailable as e:
+        raise UsageError(f"--view {mode}: {e}") from None
+
+
+def open_rerun(path: Path | None, spawn: bool, cfg: RunConfig, terrain: Any) -> Any:
+    """The ``--rerun``/``--rerun-spawn`` recorder
+    (:class:`~eventwalk.experiments.rerun_recording.RerunRecorder`), or None."""
+    if path is None and not spawn:
+        return None
+    flag = "--rerun" if path is not None else "--rerun-spawn"  # the path: check_walk_paths
+    from eventwalk.experiments.rerun_recording import (
+        RerunRecorder,
+        RerunUnavailable,
+        import_rerun,
+        planned_footholds,
+    )
+    from eventwalk.robot.model import compile_model
+    from eventwalk.sim.viewer import has_display
+
+    try:
+        import_rerun()
+    except RerunUnavailable as e:
+        raise UsageError(f"{flag}: {e}") from None
+    if spawn and not has_display():
+        raise UsageError("--rerun-spawn: no display (DISPLAY/WAYLAND_DISPLAY unset); write "
+                         "the recording with --rerun PATH.rrd and open it where there is one")
+    model = compile_model(cfg.robot, terrain.boxes, cfg.sim.physics_dt)
+    footholds = planned_footholds(cfg.gait, terrain.start_height)
+    return RerunRecorder(model, cfg.robot, footholds, path=path, spawn=spawn)
 
 
 def cmd_model(args: argparse.Namespace) -> int:
     from eventwalk.robot.model import build_mjcf, compile_model, describe
-    from eventwalk.robot.params import RobotParams
 
-    _checked([Output("--out", args.out, OUTPUT_SUFFIXES["model --out"])])
-    params = RobotParams()
-    args.out.write_text(build_mjcf(params))
+    _checked([Output("--out", args.out, OUTPUT_SUFFIXES["model --out"])], _config_input(args))
+    cfg = config_of_args(args, RunConfig())
+    params = cfg.robot
+    args.out.write_text(with_stand_keyframe(build_mjcf(params), cfg))
     info = describe(compile_model(params))
     print(f"wrote {args.out}")
     print(f"mass {info['total_mass_kg']:.1f} kg, height {info['height_m']:.2f} m, "
           f"{len(info['joints'])} joints:")
     for j in info["joints"]:
         print(f"  {j['name']:<18} [{j['range_deg'][0]:7.1f}, {j['range_deg'][1]:7.1f}] deg")
-    return 0
+    return EXIT_OK
+
+
+def with_stand_keyframe(xml: str, cfg: RunConfig | None = None) -> str:
+    """The MJCF ``xml`` with a keyframe ``stand``: the walk's start pose (base, joints, the
+    servos' commands and motor states holding it), so a viewer opens the robot standing
+    (MuJoCo's simulate/viewer: load key 0)."""
+    import xml.etree.ElementTree as ET
+
+    from eventwalk.control.controller import WalkingController
+    from eventwalk.sim.simulator import Simulator
+
+    cfg = cfg or RunConfig()
+    sim = Simulator(cfg.robot, cfg.sim)
+    sim.reset(*WalkingController(cfg).initial_pose())
+    d = sim.data
+
+    def text(values: Any) -> str:
+        return " ".join(f"{float(v):.9g}" for v in values)
+
+    root = ET.fromstring(xml)
+    key = ET.SubElement(ET.SubElement(root, "keyframe"), "key", name="stand")
+    key.set("qpos", text(d.qpos))
+    key.set("ctrl", text(d.ctrl))
+    if len(d.act):
+        key.set("act", text(d.act))
+    ET.indent(root)
+    return ET.tostring(root, encoding="unicode")
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -367,6 +474,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from eventwalk.experiments.scenarios import PLATFORM_CONFIG, platform_jobs
     from eventwalk.experiments.sweep import sweep_modes
 
+    base = config_of_args(args, PLATFORM_CONFIG)
     progress = SweepProgressPrinter(sys.stderr)
     store = _open_store("--db", db, progress.warn)
     try:
@@ -374,7 +482,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     except ConfigError as e:
         store.close()
         raise UsageError(str(e)) from None
-    run_fn, key_fn = platform_jobs(PLATFORM_CONFIG, args.seed)
+    run_fn, key_fn = platform_jobs(base, args.seed)
     try:
         with store:
             results, _ = sweep_modes(
@@ -409,9 +517,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
     executor_name, workers = _pool(args)
-    check_reproduce_paths(args.out)
+    check_reproduce_paths(args, args.out)
     from eventwalk.experiments.progress import stderr_progress, sweep_summary
     from eventwalk.experiments.reproduce import ReproduceSettings, reproduce
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
     from eventwalk.experiments.store import StoreError
 
     command = "eventwalk reproduce --out " + str(args.out) + (" --quick" if args.quick else "")
@@ -421,8 +530,12 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
         command += f" --executor {executor_name}"
     if args.address is not None:
         command += f" --address {args.address}"
+    if args.config is not None:
+        command += f" --config {args.config}"
+    base = config_of_args(args, PLATFORM_CONFIG)
     settings = ReproduceSettings(out=args.out, quick=args.quick, workers=workers,
-                                 executor=executor_name, address=args.address, command=command)
+                                 executor=executor_name, address=args.address, command=command,
+                                 base=base)
     try:
         res = reproduce(settings, stderr_progress())
     except StoreError as e:
@@ -444,7 +557,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 
 
 COMMANDS = {"walk": cmd_walk, "model": cmd_model, "sweep": cmd_sweep,
-            "reproduce": cmd_reproduce}
+            "reproduce": cmd_reproduce, "config": cmd_config}
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -457,7 +570,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         if command is None:
             raise UsageError(f"unknown command {args.command}")
         return command(args)
-    except UsageError as e:
+    except (UsageError, ConfigError) as e:  # ConfigError: a --config file, named in it
         print(f"eventwalk: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except RunFailed as e:
