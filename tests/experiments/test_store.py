@@ -261,3 +261,28 @@ def test_run_key_names_the_library_versions() -> None:
     assert libs in run_key("normal", 0.0, "t", "c")
     assert run_key("normal", 0.0, "t", "c", libraries="mujoco=9") != run_key(
         "normal", 0.0, "t", "c")
+
+
+def test_an_interrupt_right_after_the_commit_keeps_the_row(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Ctrl-C lands between statements: after COMMIT the row stays and the interrupt is
+    what comes out (not a 'no transaction is active' error from the rollback)."""
+    store = RunStore(tmp_path / "runs.sqlite")
+    real = store._db
+
+    class InterruptAfterCommit:
+        in_transaction = property(lambda self: real.in_transaction)
+
+        def execute(self, sql: str, *a: object) -> object:
+            out = real.execute(sql, *a)
+            if sql == "COMMIT":
+                raise KeyboardInterrupt
+            return out
+
+    monkeypatch.setattr(store, "_db", InterruptAfterCommit())
+    with pytest.raises(KeyboardInterrupt):
+        store.put("k", OK)
+    monkeypatch.setattr(store, "_db", real)
+    assert store.get("k") == OK
+    store.close()

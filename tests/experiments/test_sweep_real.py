@@ -253,7 +253,7 @@ def test_ctrl_c_of_the_cli_keeps_the_finished_runs(tmp_path: Path) -> None:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
-    assert proc.returncode == 130
+    assert proc.returncode == 130, err
     assert err.strip().splitlines()[-1].startswith("eventwalk: interrupted; the finished runs")
     rows, distinct = _rows(db)
     assert 1 <= rows == distinct < 7

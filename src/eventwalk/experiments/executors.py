@@ -4,8 +4,9 @@ An :class:`Executor` maps a picklable top-level function over items and yields
 ``(item, result)`` pairs as each run finishes (not in item order). At most ``workers``
 items are in flight at once; items are taken from the iterable lazily. If the consumer
 stops early or a run raises, the runs not yet started are cancelled and the local
-pool's workers are stopped, so nothing keeps running in the background. A local worker
-whose parent dies (``kill -9``) exits within a second.
+pool's workers are stopped, so nothing keeps running in the background. Local workers
+ignore Ctrl-C (their parent stops them) and exit within a second if their parent dies
+(``kill -9``).
 
 Ray: the workers get the ``eventwalk`` package itself through the job's ``runtime_env``
 (``py_modules``: the imported package's folder is uploaded), so a cluster needs only the
@@ -17,6 +18,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import multiprocessing
 import os
+import signal
 import threading
 import time
 from collections.abc import Callable, Iterable, Iterator
@@ -62,8 +64,11 @@ class SerialExecutor(Closing):
             yield item, fn(item)
 
 
-def _exit_with_parent(parent: int) -> None:
-    """In a pool worker: exit as soon as the parent process ``parent`` is gone."""
+def _init_worker(parent: int) -> None:
+    """In a pool worker: ignore Ctrl-C (the terminal sends it to the whole process group;
+    the parent stops its workers itself, so a worker idle at that moment cannot break the
+    pool first) and exit as soon as the parent process ``parent`` is gone (``kill -9``)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
     def watch() -> None:
         while os.getppid() == parent:
@@ -88,7 +93,7 @@ class LocalExecutor(Closing):
         if self._pool is None:
             ctx = multiprocessing.get_context("spawn")
             self._pool = cf.ProcessPoolExecutor(
-                max_workers=self.workers, mp_context=ctx, initializer=_exit_with_parent,
+                max_workers=self.workers, mp_context=ctx, initializer=_init_worker,
                 initargs=(os.getpid(),),
             )
         return self._pool

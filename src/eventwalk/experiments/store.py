@@ -36,6 +36,7 @@ import sqlite3
 import time
 import uuid
 from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
 from functools import cache
 from importlib import metadata
 from pathlib import Path
@@ -192,8 +193,7 @@ class RunStore(Closing):
                                  f"this eventwalk reads version {SCHEMA_VERSION}")
         db.execute("PRAGMA journal_mode=WAL")
         db.execute("PRAGMA synchronous=FULL")
-        db.execute("BEGIN IMMEDIATE")
-        try:
+        with self._immediate():
             for stmt in _SCHEMA.split(";"):
                 if stmt.strip():
                     db.execute(stmt)
@@ -203,10 +203,6 @@ class RunStore(Closing):
             db.execute("INSERT OR IGNORE INTO meta VALUES ('format', ?)", (FORMAT,))
             db.execute("INSERT OR IGNORE INTO meta VALUES ('schema_version', ?)",
                        (str(SCHEMA_VERSION),))
-            db.execute("COMMIT")
-        except BaseException:
-            db.execute("ROLLBACK")
-            raise
 
     def _check_version1(self, tables: set[str]) -> None:
         cols = tuple(r[1] for r in self._db.execute("PRAGMA table_info(runs)"))
@@ -237,6 +233,19 @@ class RunStore(Closing):
                                f"({now - t0:.0f} s so far)")
                 time.sleep(delay)
                 delay = min(1.0, delay * 2)
+
+    @contextmanager
+    def _immediate(self) -> Iterator[None]:
+        """A write transaction; rolled back on any exception (Ctrl-C included) unless it
+        has already committed (an interrupt right after ``COMMIT`` keeps the row)."""
+        self._db.execute("BEGIN IMMEDIATE")
+        try:
+            yield
+            self._db.execute("COMMIT")
+        except BaseException:
+            if self._db.in_transaction:
+                self._db.execute("ROLLBACK")
+            raise
 
     def _warn(self, text: str) -> None:
         if self.on_warning is not None:
@@ -275,18 +284,13 @@ class RunStore(Closing):
         )
 
         def write() -> bool:
-            self._db.execute("BEGIN IMMEDIATE")
-            try:
+            with self._immediate():
                 cur = self._db.execute(
                     "INSERT OR IGNORE INTO runs (key, result, height_m, fell, joint_limit,"
                     " failure_joint, max_abs_pitch_deg, wall_time_s, nonfinite)"
                     " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)", values)
                 self._db.execute("DELETE FROM claims WHERE key = ? AND owner = ?",
                                  (key, self.owner))
-                self._db.execute("COMMIT")
-            except BaseException:
-                self._db.execute("ROLLBACK")
-                raise
             return cur.rowcount == 1
 
         done: bool = self._retry(write)
@@ -306,8 +310,7 @@ class RunStore(Closing):
 
         def attempt() -> tuple[ClaimStatus, dict[str, Any] | None]:
             db = self._db
-            db.execute("BEGIN IMMEDIATE")
-            try:
+            with self._immediate():
                 got = self._valid_row(key)
                 status: ClaimStatus
                 if got is not None:
@@ -321,10 +324,6 @@ class RunStore(Closing):
                         db.execute("INSERT OR REPLACE INTO claims VALUES (?, ?, ?, ?, ?)",
                                    (key, self.owner, self.host, os.getpid(), time.time()))
                         status = "mine"
-                db.execute("COMMIT")
-            except BaseException:
-                db.execute("ROLLBACK")
-                raise
             return status, got
 
         out: tuple[ClaimStatus, dict[str, Any] | None] = self._retry(attempt)
