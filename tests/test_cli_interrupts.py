@@ -127,10 +127,11 @@ def test_two_sweeps_on_one_store_compute_each_run_once(tmp_path: Path) -> None:
     assert stored(db) == N_HEIGHTS
 
 
-@pytest.mark.parametrize("how", ["SIGKILL", "SIGINT", "SIGTERM"])
-def test_reproduce_stopped_keeps_its_finished_walks(how: str, tmp_path: Path) -> None:
+@pytest.mark.parametrize(("how", "workers"), [("SIGKILL", 2), ("SIGINT", 1), ("SIGTERM", 1)])
+def test_reproduce_stopped_keeps_its_finished_walks(how: str, workers: int,
+                                                    tmp_path: Path) -> None:
     calls, out = tmp_path / "calls", tmp_path / "o"
-    argv = ["reproduce", "--out", str(out), "--quick", "--workers", str(WORKERS)]
+    argv = ["reproduce", "--out", str(out), "--quick", "--workers", str(workers)]
     proc = start(argv, calls, delay=0.3)
     wait_for_calls(calls, 3, proc)  # the figure walks are done, the first sweep runs
     send(proc, how)
@@ -141,7 +142,7 @@ def test_reproduce_stopped_keeps_its_finished_walks(how: str, tmp_path: Path) ->
     db = out / "sweeps.sqlite"
     figure_walks = 6  # the platform walks at 3 and 7 cm in the three modes
     n_stored = stored(db)
-    assert n_stored >= figure_walks + len(calls_of(calls)) - WORKERS
+    assert n_stored >= figure_walks + len(calls_of(calls)) - workers
     if how != "SIGINT":
         return
     # the rerun reuses them: no height is computed twice but those in flight
@@ -152,5 +153,5 @@ def test_reproduce_stopped_keeps_its_finished_walks(how: str, tmp_path: Path) ->
     assert "1 of the reproduction's sweeps and figure walks failed" in err
     assert (out / "report.md").exists()
     every = [(m, h) for m, h, _ in calls_of(calls)]
-    assert len(every) - len(set(every)) <= WORKERS
+    assert len(every) - len(set(every)) <= workers
     assert len(calls_of(calls)) - len(first) == stored(db) - n_stored
