@@ -92,3 +92,21 @@ def test_reproduce_with_a_failed_sweep_is_exit_3(
     last = err.strip().splitlines()[-1]  # the sweep of impact and its obstacle walk
     assert last.startswith("eventwalk: error: 2 of the reproduction's sweeps and figure walks")
     assert (tmp_path / "o" / "report.md").exists()
+
+
+def test_a_sweep_of_a_long_walk_gets_the_time_too(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    bases: list[RunConfig] = []
+
+    def factory(base: RunConfig, seed: int = 0) -> Any:
+        bases.append(base)
+        return lambda mode, h: {"fell": True, "joint_limit": False, "max_abs_pitch_deg": 1.0}
+
+    monkeypatch.setattr(scenarios, "platform_run_fn", factory)
+    c = tmp_path / "c.toml"
+    c.write_text("[gait]\nn_steps = 100\n")
+    code = cli.main(["sweep", "--mode", "normal", "--stop", "0", "--workers", "1",
+                     "--db", str(tmp_path / "s.sqlite"), "--config", str(c)])
+    assert code == 0, capsys.readouterr().err
+    assert bases[0].gait.n_steps == 100 and bases[0].sim.max_time > 60.0

@@ -474,7 +474,7 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from eventwalk.experiments.scenarios import PLATFORM_CONFIG, platform_jobs
     from eventwalk.experiments.sweep import sweep_modes
 
-    base = config_of_args(args, PLATFORM_CONFIG)
+    base = fit_max_time(config_of_args(args, PLATFORM_CONFIG))
     progress = SweepProgressPrinter(sys.stderr)
     store = _open_store("--db", db, progress.warn)
     try:
@@ -532,7 +532,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
         command += f" --address {args.address}"
     if args.config is not None:
         command += f" --config {args.config}"
-    base = config_of_args(args, PLATFORM_CONFIG)
+    base = fit_max_time(config_of_args(args, PLATFORM_CONFIG))
     settings = ReproduceSettings(out=args.out, quick=args.quick, workers=workers,
                                  executor=executor_name, address=args.address, command=command,
                                  base=base)
