@@ -21,10 +21,15 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
+from eventwalk.cli_paths import (
+    check_model_paths,
+    check_reproduce_paths,
+    check_sweep_paths,
+    check_walk_paths,
+)
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
 from eventwalk.config_command import add_config_command, cmd_config
 from eventwalk.config_file import add_config_argument, config_of_args
-from eventwalk.paths import Input, Output, PathError, check_paths
 
 # config field -> the flag that sets it, so errors name what the user typed
 FLAG_OF_FIELD = {
@@ -42,19 +47,11 @@ EXIT_SIGINT = 130
 EXIT_SIGTERM = 143
 MAX_SEED = 2**63
 
-# what each output flag writes: the file extensions accepted
-OUTPUT_SUFFIXES = {
-    "--json": (".json",),
-    "--log": (".csv",),
-    "--plot": (".png", ".pdf", ".svg"),
-    "--video": (".mp4",),
-    "--rerun": (".rrd",),
-    "model --out": (".xml", ".mjcf"),
-}
 
 
 class UsageError(Exception):
-    """A one-line user error (exit status 2)."""
+    """A one-line user error (exit status 2; so is a :class:`ConfigError`, a bad path
+    among them)."""
 
 
 class RunFailed(Exception):
@@ -217,62 +214,6 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     return cfg
 
 
-# -- paths: every one checked before any work ----------------------------------------------
-
-
-def _checked(outputs: list[Output], inputs: list[Input] | None = None) -> None:
-    try:
-        check_paths(outputs, inputs or [])
-    except PathError as e:
-        raise UsageError(str(e)) from None
-
-
-def _file_outputs(args: argparse.Namespace, flags: Sequence[str]) -> list[Output]:
-    outs = []
-    for flag in flags:
-        path = getattr(args, flag.lstrip("-"))
-        if path is not None:
-            outs.append(Output(flag, path, OUTPUT_SUFFIXES[flag]))
-    return outs
-
-
-def _config_input(args: argparse.Namespace) -> list[Input]:
-    config = getattr(args, "config", None)
-    return [] if config is None else [Input("--config", config)]
-
-
-def check_walk_paths(args: argparse.Namespace) -> None:
-    """``walk``: ``--json/--log/--plot/--video/--rerun`` writable files of their kind,
-    distinct from each other and from a ``--terrain`` or ``--config`` file (regular files
-    of at most 1 MB)."""
-    inputs = _config_input(args)
-    if args.terrain.strip().lower().endswith(".toml"):
-        inputs.append(Input("--terrain", Path(args.terrain.strip())))
-    _checked(_file_outputs(args, ("--json", "--log", "--plot", "--video", "--rerun")), inputs)
-
-
-def check_sweep_paths(args: argparse.Namespace, db: Path) -> None:
-    """``sweep``: ``--db`` a file (or none yet) in a writable folder, ``--json`` a writable
-    ``.json`` file that is not the store, ``--out`` a folder (when it holds the store)."""
-    if args.db is None:
-        _checked([Output("--out", args.out, folder=True)])
-    else:
-        _checked([Output("--db", db.parent, folder=True)])
-    _checked(_file_outputs(args, ("--json",)),
-             [Input("--db", db, max_bytes=None, must_exist=False), *_config_input(args)])
-
-
-def check_reproduce_paths(args: argparse.Namespace, out: Path) -> None:
-    """``reproduce``: ``--out`` a folder (made if missing) whose report files, where they
-    exist already, are files (they are replaced) and whose store is a file."""
-    from eventwalk.experiments.reproduce import REPORT_FILES, STORE_FILE
-
-    _checked([Output("--out", out, folder=True)], _config_input(args))
-    if out.is_dir():
-        _checked([Output(f"--out {out}:", out / name) for name in REPORT_FILES],
-                 [Input("--out", out / STORE_FILE, max_bytes=None, must_exist=False)])
-
-
 def _open_store(flag: str, db: Path, warn: Callable[[str], None]) -> Any:
     from eventwalk.experiments.store import RunStore, StoreError
 
@@ -415,7 +356,7 @@ def open_rerun(path: Path | None, spawn: bool, cfg: RunConfig, terrain: Any) -> 
 def cmd_model(args: argparse.Namespace) -> int:
     from eventwalk.robot.model import build_mjcf, compile_model, describe
 
-    _checked([Output("--out", args.out, OUTPUT_SUFFIXES["model --out"])], _config_input(args))
+    check_model_paths(args)
     cfg = config_of_args(args, RunConfig())
     params = cfg.robot
     args.out.write_text(with_stand_keyframe(build_mjcf(params), cfg))
