@@ -61,8 +61,11 @@ def test_out_or_db_of_the_wrong_kind(capsys: pytest.CaptureFixture[str], tmp_pat
     assert code == 2 and "--out" in err and "is a file, expected a folder" in err
     code, _, err = run_cli(["bench", "--db", str(tmp_path)], capsys)
     assert code == 2 and "is a folder, expected a file" in err
-    code, _, err = run_cli(["bench", "--db", str(f), "--json", str(f)], capsys)
-    assert code == 2 and "is the results store --db" in err
+    j = tmp_path / "b.json"
+    j.write_text("{}")
+    code, _, err = run_cli(["bench", "--db", str(j), "--json", str(j)], capsys)
+    assert code == 2 and "--json" in err and "--db" in err and err.count("\n") == 1
+    assert j.read_text() == "{}"  # never overwritten
 
 
 def test_export_writes_the_course_and_never_overwrites(
@@ -124,7 +127,7 @@ def test_paper_flag_of_sweep_and_walk_turns_the_listed_switches_off(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
     from eventwalk import paper
-    from eventwalk.experiments import reproduce as rep
+    from eventwalk.experiments import scenarios
 
     monkeypatch.setattr(paper, "BEYOND_PAPER", ("events.glide_lateral",))
     bases: list[Any] = []
@@ -134,7 +137,7 @@ def test_paper_flag_of_sweep_and_walk_turns_the_listed_switches_off(
         return lambda mode, height: {"fell": True, "joint_limit": False, "height_m": height,
                                      "failure_joint": None, "max_abs_pitch_deg": 1.0}
 
-    monkeypatch.setattr(rep, "platform_run_fn", run_fn_factory)
+    monkeypatch.setattr(scenarios, "platform_run_fn", run_fn_factory)
     argv = ["sweep", "--mode", "normal", "--stop", "0.01", "--workers", "1", "--out",
             str(tmp_path)]
     assert run_cli(argv, capsys)[0] == 0
@@ -154,6 +157,6 @@ def test_paper_flag_of_sweep_and_walk_turns_the_listed_switches_off(
 
     monkeypatch.setattr(walk_module, "run_walk", fake_run_walk)
     for extra in ([], ["--paper"]):
-        with pytest.raises(Stop):
-            cli.main(["walk", *extra])
+        assert cli.main(["walk", *extra]) == 3  # the walk "failed": Stop
+    capsys.readouterr()
     assert seen[0].events.glide_lateral is True and seen[1].events.glide_lateral is False

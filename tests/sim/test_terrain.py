@@ -152,7 +152,7 @@ def test_load_valid_file(tmp_path: Path) -> None:
 
 
 def test_name_defaults_to_the_stem(tmp_path: Path) -> None:
-    t = load_toml(write(tmp_path, "[[box]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\n", "ramp.toml"))
+    t = load_toml(write(tmp_path, "[[box]]\nmin = [-1, -1, 0]\nmax = [1, 1, 1]\n", "ramp.toml"))
     assert t.name == "ramp" and t.start_height == 1.0
 
 
@@ -231,7 +231,7 @@ def test_friction_limits_are_inclusive_at_5(tmp_path: Path) -> None:
 def test_missing_file(tmp_path: Path) -> None:
     with pytest.raises(TerrainError, match=r"terrain file .*nope\.toml: not found"):
         load_toml(tmp_path / "nope.toml")
-    with pytest.raises(TerrainError, match="cannot read"):
+    with pytest.raises(TerrainError, match="is a folder, expected a file"):
         load_toml(tmp_path)  # a directory
 
 
@@ -283,7 +283,7 @@ def test_to_toml_round_trip_with_a_course_table(tmp_path: Path) -> None:
         back = load_toml(path)
         assert back == t  # boxes to the last bit, the name and the [course] table
         assert back.digest() == t.digest()
-    turned = Terrain("t", (Box((0.0, -1.0, 0.0), (1.0, 1.0, 0.05), yaw_deg=20.0),))
+    turned = Terrain("t", (Box((-1.0, -1.0, 0.0), (1.0, 1.0, 0.05), yaw_deg=20.0),))
     path = tmp_path / "turned.toml"
     path.write_text(to_toml(turned))
     assert load_toml(path) == turned and "yaw_deg = 20.0" in path.read_text()

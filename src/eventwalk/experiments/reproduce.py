@@ -3,17 +3,17 @@
 :func:`reproduce` runs, on one executor (local process pool or Ray):
 
 1. the figure walks with their logs: the platform drop at 3 and 7 cm and the obstacle
-   scenario, each in the three control modes (their platform results go into the store,
-   so the sweeps reuse them);
-2. the height sweep of every mode (:func:`sweep_modes`, results store ``DIR/sweeps.sqlite``:
-   a rerun, or an interrupted run started again, computes only what is missing);
+   scenario, each in the three control modes (their platform results go into the store as
+   each finishes, so the sweeps, and a rerun after an interrupt, reuse them);
+2. the height sweep of every mode (:func:`~eventwalk.experiments.sweep.sweep_modes`,
+   results store ``DIR/sweeps.sqlite``: a rerun, or an interrupted run started again,
+   computes only what is missing);
 3. a video of ``impact+glide`` at the largest height it survives;
 
 and writes Table 1 (Markdown and JSON), the figures and ``DIR/report.md`` with the command
 that made each piece, the version and the wall time. A mode whose runs raise (a controller
-under construction) is reported as such; the rest of the report is still made.
-
-:class:`SweepProgressPrinter` is the progress display of ``eventwalk sweep`` and of this.
+under construction) is reported as such (:attr:`ReproduceResult.errors`,
+:attr:`ReproduceResult.walk_errors`); the rest of the report is still made.
 """
 
 from __future__ import annotations
@@ -23,16 +23,16 @@ import os
 import platform as _platform
 import shlex
 import subprocess
-import sys
 import threading
 import time
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any
 
 from eventwalk.config import MODES, RunConfig
+from eventwalk.experiments import report_sections as sections
 from eventwalk.experiments.executors import Executor, make_executor
 from eventwalk.experiments.report import (
     ReportDoc,
@@ -53,16 +53,14 @@ from eventwalk.experiments.scenarios import (
     fmt_cm,
     ground_steps_after_drop,
     logged_run,
-    mode_config,
     one_line,
     planned_footholds,
+    platform_jobs,
     platform_key,
-    platform_key_fn,
-    platform_run_fn,
     sweep_result,
 )
 from eventwalk.experiments.store import RunStore
-from eventwalk.experiments.sweep import SweepProgress, SweepResult, sweep_heights
+from eventwalk.experiments.sweep import ModeProgress, SweepResult, sweep_modes
 from eventwalk.sim.terrain import DEFAULT_EDGE, DEFAULT_OBSTACLE_HEIGHT, DEFAULT_OBSTACLE_X
 
 QUICK_INCREMENT = 0.005
@@ -76,131 +74,16 @@ FULL_STOP = 0.15
 FIG9_HEIGHTS = (0.03, 0.07)
 FIG8_HEIGHT = 0.03
 VIDEO_MODE = "impact+glide"
-
-
-# -- progress ------------------------------------------------------------------------------
-
-
-class SweepProgressPrinter:
-    """A progress bar on a terminal, a plain line per finished run otherwise.
-
-    Call it with each :class:`~eventwalk.experiments.sweep.SweepProgress`; call
-    :meth:`finish` after each sweep (ends the bar's line).
-    """
-
-    def __init__(self, stream: TextIO, tty: bool | None = None, width: int = 28) -> None:
-        self.stream = stream
-        self.tty = stream.isatty() if tty is None else tty
-        self.width = width
-        self._open = False
-        self._computed = 0
-        self._cached = 0
-
-    @staticmethod
-    def _status(r: Mapping[str, Any]) -> str:
-        if r.get("fell"):
-            return "fell"
-        if r.get("joint_limit"):
-            return f"joint limit ({r.get('failure_joint') or '?'})"
-        return "walked"
-
-    def __call__(self, p: SweepProgress) -> None:
-        if p.cached:
-            self._cached += 1
-        else:
-            self._computed += 1
-        status = self._status(p.result)
-        if self.tty:
-            filled = min(self.width, round(self.width * p.done / max(1, p.n_heights)))
-            bar = "#" * filled + "." * (self.width - filled)
-            line = (
-                f"\r{p.mode:<12} [{bar}] {p.done}/{p.n_heights}  h={fmt_cm(p.height_m)} cm "
-                f"{status}  ({self._computed} computed, {self._cached} stored)"
-            )
-            self.stream.write(line.ljust(110))
-            self._open = True
-        else:
-            pitch = p.result.get("max_abs_pitch_deg")
-            ptxt = "" if pitch is None else f" max|pitch|={float(pitch):.2f} deg"
-            wall = p.result.get("wall_time_s")
-            wtxt = "" if wall is None or p.cached else f" {float(wall):.1f} s"
-            src = "stored" if p.cached else "computed"
-            self.stream.write(
-                f"sweep {p.mode} h={p.height_m:.4f} m: {status}{ptxt}{wtxt} ({src}) "
-                f"[{p.done}/{p.n_heights}]\n"
-            )
-        self.stream.flush()
-
-    def note(self, text: str) -> None:
-        """A line of its own (ends an open bar first)."""
-        self.finish()
-        self.stream.write(text + "\n")
-        self.stream.flush()
-
-    def finish(self) -> None:
-        if self._open:
-            self.stream.write("\n")
-            self.stream.flush()
-        self._open = False
-        self._computed = self._cached = 0
+STORE_FILE = "sweeps.sqlite"
+REPORT_FILES = (
+    "table1.md", "table1.json", "sweep_pitch.png", "sweeps.json", "fig9_pitch_platform.png",
+    "fig11_pitch_obstacle.png", "fig8_glide_topview.png", "report.md", "summary.json",
+    "video_impact_glide.mp4",
+)
+"""The files :func:`reproduce` writes into its folder (besides :data:`STORE_FILE`)."""
 
 
 # -- sweeps ----------------------------------------------------------------------------------
-
-
-def sweep_modes(
-    modes: Sequence[str],
-    start: float,
-    increment: float,
-    stop: float,
-    *,
-    executor: Executor,
-    store: RunStore,
-    base: RunConfig = PLATFORM_CONFIG,
-    seed: int = 0,
-    progress: SweepProgressPrinter | None = None,
-    keep_going: bool = False,
-) -> tuple[dict[str, SweepResult], dict[str, str]]:
-    """The platform-drop sweep of each mode, one after the other, on ``executor``.
-
-    Returns the results and, with ``keep_going``, the one-line errors of the modes whose
-    runs raised (without it the first error propagates). Every finished run is in ``store``.
-    """
-    results: dict[str, SweepResult] = {}
-    errors: dict[str, str] = {}
-    run_fn = platform_run_fn(base, seed)
-    key_fn = platform_key_fn(base, seed)
-    for mode in modes:
-        try:
-            results[mode] = sweep_heights(
-                run_fn, mode, start, increment, stop, executor=executor, store=store,
-                key_fn=key_fn, progress=progress,
-            )
-        except Exception as e:
-            if progress is not None:
-                progress.finish()
-            if not keep_going:
-                raise
-            errors[mode] = one_line(e)
-            if progress is not None:
-                progress.note(f"sweep {mode}: a run failed: {errors[mode]}")
-            continue
-        if progress is not None:
-            progress.finish()
-    return results, errors
-
-
-def sweep_summary(res: SweepResult) -> str:
-    """One line: the answer of a sweep and how many runs it computed."""
-    if res.failure == "stop":
-        what = f"no failure up to {fmt_cm(res.runs[-1]['height_m'] if res.runs else None)} cm"
-    else:
-        kind = "fall" if res.failure == "fall" else f"joint limit ({res.failure_joint})"
-        what = f"{kind} at {fmt_cm(res.failure_height_m)} cm"
-    return (
-        f"{res.mode}: max height {fmt_cm(res.max_height_m)} cm ({what}); {len(res.runs)} runs, "
-        f"{res.n_computed} computed, {res.n_cached} from the store"
-    )
 
 
 # -- reproduce -------------------------------------------------------------------------------
@@ -212,7 +95,8 @@ class ReproduceSettings:
 
     out: Path
     quick: bool = False
-    workers: int = field(default_factory=lambda: os.cpu_count() or 1)
+    workers: int | None = field(default_factory=lambda: os.cpu_count() or 1)
+    """Parallel runs (``None`` with ``executor='ray'``: the cluster's CPUs)."""
     executor: str = "local"
     address: str | None = None
     seed: int = 0
@@ -250,8 +134,11 @@ class ReproduceResult:
     table: dict[str, Any]
     sweeps: dict[str, SweepResult]
     errors: dict[str, str]
+    """The modes whose sweep failed: the one-line error."""
     wall_time_s: float
     files: list[Path] = field(default_factory=list)
+    walk_errors: dict[str, str] = field(default_factory=dict)
+    """The figure walks that failed (by label): the one-line error."""
 
 
 def _git_state(cwd: Path) -> str:
@@ -278,48 +165,34 @@ def _mujoco_version() -> str:
         return "unknown"
 
 
-def _walk_command(
-    spec: RunSpec, base: RunConfig, path: Path, flag: str = "--plot"
-) -> str | None:
-    """The ``eventwalk walk`` line that runs the same walk (writing ``flag path``), if the
-    CLI's flags can express ``base``."""
-    from eventwalk.config import GaitConfig
-
-    g = base.gait
-    cli = RunConfig(
-        mode=spec.mode,
-        gait=GaitConfig(n_steps=g.n_steps, step_length=g.step_length, step_time=g.step_time),
-    )
-    if cli != mode_config(spec.mode, base):
-        return None
-    return (
-        f"eventwalk walk --mode {spec.mode} --terrain {spec.scenario} "
-        f"--height {spec.height_m:g} --steps {g.n_steps} --step-length {g.step_length:g} "
-        f"--step-time {g.step_time:g} --seed {spec.seed} {flag} {shlex.quote(str(path))}"
-    )
-
-
 def _run_logged(
     specs: Sequence[RunSpec],
     executor: Executor,
     base: RunConfig,
-    progress: SweepProgressPrinter | None,
-) -> dict[RunSpec, LoggedRun]:
+    progress: ModeProgress | None,
+    store: RunStore,
+) -> tuple[dict[RunSpec, LoggedRun], int]:
+    """The figure walks; each platform walk's result goes into ``store`` as it finishes
+    (returned: the runs and how many rows they added)."""
     out: dict[RunSpec, LoggedRun] = {}
     fn = partial(logged_run, base=base)
+    added = 0
     try:
         for spec, run in executor.map_unordered(fn, list(specs)):
             out[spec] = run
+            if spec.scenario == "platform" and run.ok and run.result is not None:
+                key = platform_key(spec.mode, spec.height_m, base=base, seed=spec.seed)
+                added += int(store.put(key, sweep_result(run.result)))
             _note_walk(progress, spec, run)
     except Exception as e:  # a worker died (logged_run itself never raises)
         for spec in specs:
             if spec not in out:
                 out[spec] = LoggedRun(spec, None, None, error=one_line(e))
                 _note_walk(progress, spec, out[spec])
-    return out
+    return out, added
 
 
-def _note_walk(progress: SweepProgressPrinter | None, spec: RunSpec, run: LoggedRun) -> None:
+def _note_walk(progress: ModeProgress | None, spec: RunSpec, run: LoggedRun) -> None:
     """One progress line for a finished figure walk."""
     if progress is None:
         return
@@ -333,44 +206,6 @@ def _note_walk(progress: SweepProgressPrinter | None, spec: RunSpec, run: Logged
             f"{r['max_abs_pitch_deg']:.2f} deg, {r['wall_time_s']:.1f} s"
         )
     progress.note(f"walk {spec.label}: {what}")
-
-
-def _phase_counts(run: LoggedRun) -> dict[str, int]:
-    from eventwalk.experiments.walk import PHASES, WalkLog
-
-    if run.log is None:
-        return {}
-    code = WalkLog(run.log).column("phase").astype(int)
-    return {p: int((code == i).sum()) for i, p in enumerate(PHASES)}
-
-
-def _touchdowns_text(run: LoggedRun, steps: Iterable[int]) -> str:
-    from eventwalk.experiments.figures import touchdown
-
-    if run.result is None:
-        return "-"
-    parts = []
-    for k in steps:
-        td = touchdown(run.result, k)
-        if td is None:
-            parts.append(f"step {k}: no touchdown")
-        else:
-            t, kind, glide = td
-            g = f", glide {glide:.3f} s" if glide > 0 else ""
-            parts.append(f"step {k}: {kind} at {t:.3f} s{g}")
-    return "; ".join(parts)
-
-
-def _run_line(run: LoggedRun) -> str:
-    if run.error is not None:
-        return f"run failed: {run.error}"
-    assert run.result is not None
-    r = run.result
-    status = "fell" if r["fell"] else ("joint limit" if r["joint_limit"] else "walked")
-    return (
-        f"{status}, {r['steps_completed']} steps, {r['distance_m']:.2f} m, "
-        f"max abs pitch {r['max_abs_pitch_deg']:.2f} deg"
-    )
 
 
 class _VideoJob(threading.Thread):
@@ -388,7 +223,7 @@ class _VideoJob(threading.Thread):
         base: RunConfig,
         sweeps: Mapping[str, SweepResult],
         errors: Mapping[str, str],
-        progress: SweepProgressPrinter | None,
+        progress: ModeProgress | None,
     ) -> None:
         super().__init__(name="eventwalk-video", daemon=True)
         self.s, self.out, self.base, self.progress = s, out, base, progress
@@ -420,7 +255,7 @@ class _VideoJob(threading.Thread):
             return
         vpath = out / "video_impact_glide.mp4"
         vspec = RunSpec("platform", VIDEO_MODE, vh, s.seed, str(vpath))
-        wc = _walk_command(vspec, self.base, vpath, "--video")
+        wc = sections.walk_command(vspec, self.base, vpath, "--video")
         if wc is not None:
             self.alone.append(wc)
         if self.progress is not None:
@@ -430,18 +265,18 @@ class _VideoJob(threading.Thread):
             self.text = f"Not made: the walk failed ({vrun.error})."
         elif vrun.video_error is not None:
             self.text = (f"Not made: rendering is unavailable here ({vrun.video_error}). "
-                         f"The walk itself: {_run_line(vrun)}.")
+                         f"The walk itself: {sections.run_line(vrun)}.")
         else:
             self.files.append(vpath.name)
             self.text = (f"{VIDEO_MODE} at {fmt_cm(vh)} cm, the largest height it survives in "
-                         f"this sweep: {_run_line(vrun)}.")
+                         f"this sweep: {sections.run_line(vrun)}.")
 
 
 def reproduce(
     settings: ReproduceSettings,
-    progress: SweepProgressPrinter | None = None,
+    progress: ModeProgress | None = None,
     *,
-    make_exec: Callable[[str, int, str | None], Executor] = make_executor,
+    make_exec: Callable[[str, int | None, str | None], Executor] = make_executor,
 ) -> ReproduceResult:
     """Run everything and write the report into ``settings.out`` (see the module doc)."""
     from eventwalk.experiments.figures import (
@@ -453,10 +288,12 @@ def reproduce(
     t_start = time.perf_counter()
     s = settings
     out = Path(s.out)
-    out.mkdir(parents=True, exist_ok=True)
     base = s.base
+    executor = make_exec(s.executor, s.workers, s.address)
+    out.mkdir(parents=True, exist_ok=True)
+    workers = executor.workers
     cmd = s.command or f"eventwalk reproduce --out {shlex.quote(str(out))}" + (
-        " --quick" if s.quick else "") + f" --workers {s.workers}"
+        " --quick" if s.quick else "") + f" --workers {workers}"
     edge_step = drop_step(base)
     obstacle_step = next(
         (fs.index for fs in planned_footholds(base)
@@ -464,36 +301,32 @@ def reproduce(
         None,
     )
     files: list[Path] = []
-    db_path = out / "sweeps.sqlite"
+    db_path = out / STORE_FILE
 
     # 1. the figure walks (logged); 2. the sweeps; 3. the video
     fig_heights = tuple(dict.fromkeys((*s.fig9_heights, s.fig8_height)))
     specs = [RunSpec("platform", m, h, s.seed) for h in fig_heights for m in MODES]
     specs += [RunSpec("obstacle", m, s.obstacle_height, s.seed) for m in MODES]
-    executor = make_exec(s.executor, s.workers, s.address)
+    run_fn, key_fn = platform_jobs(base, s.seed)
+    warn = None if progress is None else progress.note
     try:
-        with RunStore(db_path) as store:
+        with RunStore(db_path, on_warning=warn) as store:
             t0 = time.perf_counter()
-            runs = _run_logged(specs, executor, base, progress)
+            runs, seeded = _run_logged(specs, executor, base, progress, store)
             t_fig_runs = time.perf_counter() - t0
-            seeded = 0
-            for spec, run in runs.items():
-                if spec.scenario == "platform" and run.ok and run.result is not None:
-                    key = platform_key(spec.mode, spec.height_m, base=base, seed=s.seed)
-                    seeded += int(store.put(key, sweep_result(run.result)))
             t0 = time.perf_counter()
             # impact+glide first: its largest height is the video's, and the video walk
             # then runs in a thread of this process beside the other two sweeps
             order = [VIDEO_MODE] + [m for m in MODES if m != VIDEO_MODE]
             sweeps, errors = sweep_modes(
-                order[:1], 0.0, s.sweep_increment, s.sweep_stop, executor=executor,
-                store=store, base=base, seed=s.seed, progress=progress, keep_going=True,
+                order[:1], 0.0, s.sweep_increment, s.sweep_stop, run_fn=run_fn, key_fn=key_fn,
+                executor=executor, store=store, progress=progress, keep_going=True,
             )
             video = _VideoJob(s, out, base, sweeps, errors, progress)
             video.start()
             more, more_errors = sweep_modes(
-                order[1:], 0.0, s.sweep_increment, s.sweep_stop, executor=executor,
-                store=store, base=base, seed=s.seed, progress=progress, keep_going=True,
+                order[1:], 0.0, s.sweep_increment, s.sweep_stop, run_fn=run_fn, key_fn=key_fn,
+                executor=executor, store=store, progress=progress, keep_going=True,
             )
             sweeps.update(more)
             errors.update(more_errors)
@@ -556,82 +389,21 @@ def reproduce(
 
     # the report
     inc, stop = s.sweep_increment, s.sweep_stop
-    sweep_cmd = (
-        f"eventwalk sweep --mode all --start 0 --increment {inc:g} --stop {stop:g} "
-        f"--workers {s.workers} --executor {s.executor}"
-        + (f" --address {s.address}" if s.address else "")
-        + f" --seed {s.seed} --db {shlex.quote(str(db_path))}"
-        f" --json {shlex.quote(str(out / 'sweeps.json'))}"
-    )
-    table_body = table1_markdown(table)
-    table_body += (
-        f"\n{n_rows} runs are in the store; {seeded} of them were added by this reproduction's "
-        "figure walks (the same walks, so the sweeps reuse them).\n"
-    )
-    if errors:
-        table_body += "\nModes whose sweep could not run: " + "; ".join(
-            f"{m}: {e}" for m, e in errors.items()) + "\n"
+    sweep_cmd = sections.sweep_command(inc, stop, workers, s.executor, s.address, s.seed,
+                                       db_path, out / "sweeps.json")
+    table_body = sections.table_section(table, n_rows, seeded, errors)
     walks_alone: dict[str, list[str]] = {}
     for spec in specs:
         name = f"walk_{spec.scenario}_{fmt_cm(spec.height_m)}cm_{spec.mode}.png"
-        wc = _walk_command(spec, base, out / name)
+        wc = sections.walk_command(spec, base, out / name)
         if wc is not None:
             walks_alone.setdefault(spec.scenario, []).append(wc)
-
-    def pitch_body(fig: Any, scenario: str, hs: Sequence[float]) -> str:
-        lines = ["| run | result | touchdowns | end of SSP at the edge [s] | impact / glide "
-                 "cycles |", "| --- | --- | --- | --- | --- |"]
-        td_steps = obst_steps if scenario == "obstacle" else edge_steps
-        for h in hs:
-            for m in MODES:
-                run = runs[RunSpec(scenario, m, h, s.seed)]
-                label = f"{m} @ {fmt_cm(h)} cm"
-                t_end = fig.ssp_end.get(label)
-                pc = _phase_counts(run)
-                lines.append(
-                    f"| {label} | {_run_line(run)} | {_touchdowns_text(run, td_steps)} | "
-                    f"{'-' if t_end is None else f'{t_end:.3f}'} | "
-                    f"{pc.get('impact', 0)} / {pc.get('glide', 0)} |"
-                )
-        shown = ", ".join(fig.shown) or "none"
-        omitted = "; ".join(f"{k}: {v}" for k, v in fig.omitted.items()) or "none"
-        return (
-            "Pitch is the controller's IMU estimate (log column `pitch_deg`); the end of the "
-            f"SSP of step {edge_step} (the step over the edge) is taken from the log's `phase` "
-            "and `step` columns, touchdowns from the controller's events.\n\n"
-            + "\n".join(lines) + f"\n\nDrawn: {shown}. Left out: {omitted}.\n"
-        )
-
-    survivors = [
-        m for m in MODES
-        if (r := runs[RunSpec("obstacle", m, s.obstacle_height, s.seed)]).ok and not r.fell
-    ]
-    obstacle_body = (
-        f"Terrain `obstacle`: the platform ({fmt_cm(s.obstacle_height)} cm, above the paper's "
-        "3.4 cm limit of the normal control), then a "
-        f"{fmt_cm(DEFAULT_OBSTACLE_HEIGHT)} cm box on the ground under step "
-        f"{obstacle_step}'s foothold: a late contact at step {edge_step}, then an early one "
-        f"at step {obstacle_step}.\n\n"
-    ) + pitch_body(fig11, "obstacle", [s.obstacle_height]) + (
-        f"\nModes that survive the obstacle scenario: {', '.join(survivors) or 'none'} "
-        "(paper: only impact+glide).\n"
-    )
-    glide_body = (
-        f"impact+glide at {fmt_cm(s.fig8_height)} cm, normal beside it for the same time window. "
-        f"{fig8.note}.\n"
-    )
-    all_cycles = {m: _phase_counts(runs[RunSpec("platform", m, s.fig8_height, s.seed)])
-                  for m in MODES}
-    phase_lines = [f"| mode (platform {fmt_cm(s.fig8_height)} cm) | DSP | SSP | impact | glide |",
-                   "| --- | --- | --- | --- | --- |"]
-    for m, pc in all_cycles.items():
-        phase_lines.append(f"| {m} | {pc.get('DSP', 0)} | {pc.get('SSP', 0)} | "
-                           f"{pc.get('impact', 0)} | {pc.get('glide', 0)} |")
-    phase_body = (
-        "Control cycles spent in each phase of the controller's log. Modes with no impact or "
-        "glide cycles behave like `normal` (the event phases did not run).\n\n"
-        + "\n".join(phase_lines) + "\n"
-    )
+    fig9_body = sections.pitch_section(fig9, runs, "platform", s.fig9_heights, s.seed,
+                                       edge_steps, edge_step)
+    obstacle_body, survivors = sections.obstacle_section(
+        fig11, runs, s.obstacle_height, s.seed, obst_steps, edge_step, obstacle_step)
+    glide_body = sections.glide_section(s.fig8_height, fig8)
+    phase_body = sections.phase_section(runs, s.fig8_height, s.seed)
     wall = time.perf_counter() - t_start
     g = base.gait
     facts = [
@@ -643,7 +415,7 @@ def reproduce(
         ("date", time.strftime("%Y-%m-%d %H:%M:%S %Z")),
         ("wall time", f"{wall:.1f} s (figure walks {t_fig_runs:.1f} s, sweeps {t_sweeps:.1f} s, "
                       f"video {t_video:.1f} s, figures {t_figs:.1f} s)"),
-        ("executor", f"{s.executor}, {s.workers} workers"),
+        ("executor", f"{s.executor}, {workers} workers"),
         ("protocol", f"{'quick' if s.quick else 'full'}: heights 0 to {fmt_cm(stop)} cm in "
                      f"steps of {fmt_cm(inc)} cm; walk of {g.n_steps} steps "
                      f"(+ start and stop step), step {g.step_length:g} m / {g.step_time:g} s, "
@@ -660,7 +432,7 @@ def reproduce(
         ),
         ReportPiece(
             "Fig. 9: upper-body pitch, 3 cm and 7 cm drop",
-            pitch_body(fig9, "platform", s.fig9_heights), cmd,
+            fig9_body, cmd,
             images=[fig9.path.name], alone=walks_alone.get("platform", []),
         ),
         ReportPiece(
@@ -689,9 +461,5 @@ def reproduce(
         "obstacle_survivors": survivors,
     }, indent=2) + "\n")
     files.append(out / "summary.json")
-    return ReproduceResult(out, report, table, sweeps, errors, wall, files)
-
-
-def stderr_progress() -> SweepProgressPrinter:
-    """The progress display on ``sys.stderr`` (a bar on a terminal)."""
-    return SweepProgressPrinter(sys.stderr)
+    walk_errors = {run.spec.label: run.error for run in runs.values() if run.error is not None}
+    return ReproduceResult(out, report, table, sweeps, errors, wall, files, walk_errors)
