@@ -17,7 +17,7 @@ from eventwalk.courses.base import (
     STEP_TIME,
     footholds_x,
 )
-from eventwalk.sim.terrain import SOLE_BACK
+from eventwalk.sim.terrain import SOLE_BACK, check_start_pose
 
 SEEDS = range(40)
 ISSUE_FAMILIES = ("drop", "step-up", "stairs-down", "stairs-up", "split", "diagonal", "rough",
@@ -72,6 +72,7 @@ def test_ranges_and_nuisances(family: str) -> None:
         assert c.stand_time == STAND_TIME
         assert all(b.friction == c.friction for b in t.boxes)
         c.run_config(RunConfig())  # a valid gait
+        check_start_pose(t.boxes, f"{family} {seed}")  # loads as a terrain file
         # the robot stands on level ground at its start height over its first steps
         xs = footholds_x(c.step_length, c.n_steps)
         for x in (0.0, xs[0], xs[1]):
