@@ -22,11 +22,11 @@ from typing import Any
 import numpy as np
 
 from eventwalk.config import ConfigError, RunConfig
-from eventwalk.control.controller import WalkingController
 from eventwalk.experiments.walk_log import LOG_COLUMNS, PHASES, LogRecorder, WalkLog
 from eventwalk.records import FloatArray
 from eventwalk.sim.simulator import Simulator
 from eventwalk.sim.terrain import Terrain
+from eventwalk.walking.controller import WalkingController
 
 __all__ = ["LOG_COLUMNS", "PHASES", "WalkLog", "WalkResult", "run_walk", "zmp_metrics"]
 
@@ -217,12 +217,10 @@ def run_walk(
             max_pitch = max(max_pitch, abs(tel.pitch_deg))
             max_roll = max(max_roll, abs(tel.roll_deg))
             if rows is not None:
-                est = ctl.estimate_parts
-                assert est is not None
                 tr = sim.truth()
                 roll, pitch, _ = tr.base_rpy.tolist()
                 rows.record(
-                    tel, sensors, cmd, sim.joint_torques(), (est.ankle_left, est.ankle_right),
+                    tel, sensors, cmd, sim.joint_torques(), (tel.ankle_left, tel.ankle_right),
                     (pitch, roll, tr.com), events[-1].kind if len(events) > n_events else "",
                 )  # fmt: skip
             if recorder is not None:

@@ -2,7 +2,7 @@
 
 Columns (:data:`LOG_COLUMNS`, world frame, SI units; the first is the time ``t`` [s]):
 
-* the controller's view (:class:`~eventwalk.control.controller.Telemetry`): ``phase``,
+* the controller's view (:class:`~eventwalk.walking.telemetry.Telemetry`): ``phase``,
   ``step``, ZMP reference and measured (``zmp_ref_x/y``, ``zmp_x/y``, from the F/T sensors),
   CoG reference and estimate (``cog_ref_x/y/z``, ``cog_x/y/z``), the IMU inclination
   (``pitch_deg``, ``roll_deg``), contact flags, each foot's world normal force
@@ -39,7 +39,7 @@ from eventwalk.records import CommandRecord, FloatArray, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
 
 if TYPE_CHECKING:
-    from eventwalk.control.controller import Telemetry
+    from eventwalk.walking.telemetry import Telemetry
 
 PHASES = ("DSP", "SSP", "impact", "glide")
 EVENT_KINDS = ("", "nominal", "early", "late")
@@ -144,10 +144,8 @@ class LogRecorder:
         h = self._ankle_h
         al, ar = feet
         pitch, roll, com = truth
-        zr, zm = tel.zmp_ref.tolist(), tel.zmp.tolist()
-        cr, cg = tel.cog_ref.tolist(), tel.cog.tolist()
-        cl, cp = tel.cop_left.tolist(), tel.cop_right.tolist()
-        fl, fr = tel.foot_ref_left.tolist(), tel.foot_ref_right.tolist()
+        zr, zm, cr, cg = tel.zmp_ref, tel.zmp, tel.cog_ref, tel.cog
+        cl, cp, fl, fr = tel.cop_left, tel.cop_right, tel.foot_ref_left, tel.foot_ref_right
         com0, com1, com2 = com.tolist()
         row[: len(_BASE)] = (
             tel.t, _PHASE_CODE[tel.phase], tel.step, zr[0], zr[1], zm[0], zm[1],

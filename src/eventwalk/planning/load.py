@@ -12,11 +12,11 @@ The right foot's share is ``1 - lambda_l``.
 from __future__ import annotations
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-FloatArray = NDArray[np.float64]
+from eventwalk.types import LEFT, RIGHT, FloatArray
 
-_SHARE = {"l": 1.0, "r": 0.0, "both": 0.5}
+_SHARE = {LEFT: 1.0, RIGHT: 0.0, "both": 0.5}
 
 
 def support_share_left(support: str) -> float:

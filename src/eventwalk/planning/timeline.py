@@ -39,17 +39,17 @@ from __future__ import annotations
 from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any, TypeVar, overload
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from eventwalk.config import GaitConfig
 from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps, other_side
 from eventwalk.planning.load import support_share_left
 from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory, swing_trajectory
 from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
-
-FloatArray = NDArray[np.float64]
+from eventwalk.types import LEFT, RIGHT, FloatArray, Side
 
 _ZERO2 = np.zeros(2)
 _ZERO2.setflags(write=False)
@@ -93,9 +93,9 @@ class Segment:
     step: int
     ramp_t1: float
     blend_t1: float = 0.0
-    stance: str = "both"
-    previous: str = "both"
-    swing: str | None = None
+    stance: Side | str = "both"
+    previous: Side | str = "both"
+    swing: Side | None = None
     zmp0: FloatArray = field(default_factory=lambda: _ZERO2)
     zmp1: FloatArray = field(default_factory=lambda: _ZERO2)
     dzmp: FloatArray = field(default_factory=lambda: _ZERO2)
@@ -156,15 +156,26 @@ class References:
     load_left: FloatArray
 
 
-def _smoothstep(s: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """``q = 10 s^3 - 15 s^4 + 6 s^5`` and its first two derivatives, ``s`` clipped to [0,1]."""
-    inside = (s > 0.0) & (s < 1.0)
-    s = np.clip(s, 0.0, 1.0)
+def _clip01(s: float) -> float:
+    return min(max(s, 0.0), 1.0)
+
+
+def _clip01_array(s: FloatArray) -> FloatArray:
+    return np.clip(s, 0.0, 1.0)
+
+
+T = TypeVar("T", float, FloatArray)
+
+
+def _smoothstep(s: T) -> tuple[T, T, T]:
+    """``q = 10 s^3 - 15 s^4 + 6 s^5`` and its first two derivatives at ``s`` in [0, 1] (a
+    float or an array: the same arithmetic)."""
     s2 = s * s
-    q = s2 * s * (10.0 - 15.0 * s + 6.0 * s2)
-    dq = np.where(inside, 30.0 * s2 * (1.0 - s) ** 2, 0.0)
-    ddq = np.where(inside, 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s), 0.0)
-    return q, dq, ddq
+    return (
+        s2 * s * (10.0 - 15.0 * s + 6.0 * s2),
+        30.0 * s2 * (1.0 - s) ** 2,
+        60.0 * s * (1.0 - s) * (1.0 - 2.0 * s),
+    )
 
 
 class Timeline:
@@ -236,13 +247,13 @@ class Timeline:
         g = self.gait
         fs = self.footsteps
         n = len(fs)
-        pos = {"l": self.left0, "r": self.right0}
+        pos = {LEFT: self.left0, RIGHT: self.right0}
         prev_zmp = between_feet(self.left0, self.right0)
         prev_zp = self.base_height
-        prev_support = "both"
+        prev_support: Side | str = "both"
         height = self.base_height
         for seg in self.segments:
-            seg.left, seg.right = pos["l"], pos["r"]
+            seg.left, seg.right = pos[LEFT], pos[RIGHT]
             if seg.kind == "SSP":
                 swing = fs[seg.step].side
                 stance = other_side(swing)
@@ -259,23 +270,23 @@ class Timeline:
                 prev_zmp, prev_zp, prev_support = toe, seg.zp0, stance
                 seg.height_from = seg.height_to = height
             else:
+                takes_load: Side | str = "both"
                 if seg.step < n:
-                    stance = other_side(fs[seg.step].side)
-                    target = stance_zmp(pos[stance], stance, g)[0]
-                    zp_target = float(pos[stance][2])
+                    takes_load = other_side(fs[seg.step].side)
+                    target = stance_zmp(pos[takes_load], takes_load, g)[0]
+                    zp_target = float(pos[takes_load][2])
                 else:
-                    stance = "both"
-                    target = between_feet(pos["l"], pos["r"])
-                    zp_target = 0.5 * float(pos["l"][2] + pos["r"][2])
-                seg.stance, seg.previous, seg.swing = stance, prev_support, None
+                    target = between_feet(pos[LEFT], pos[RIGHT])
+                    zp_target = 0.5 * float(pos[LEFT][2] + pos[RIGHT][2])
+                seg.stance, seg.previous, seg.swing = takes_load, prev_support, None
                 seg.zmp0, seg.zmp1 = _frozen(prev_zmp), _frozen(target)
                 seg.zp0, seg.zp1 = prev_zp, zp_target
                 seg.load0 = support_share_left(prev_support)
-                seg.load1 = support_share_left(stance)
+                seg.load1 = support_share_left(takes_load)
                 seg.swing_traj = None
                 seg.height_from, seg.height_to = height, zp_target
                 height = zp_target
-                prev_zmp, prev_zp, prev_support = target, zp_target, stance
+                prev_zmp, prev_zp, prev_support = target, zp_target, takes_load
             seg.dzmp = _frozen(seg.zmp1 - seg.zmp0)
         self._reindex()
 
@@ -330,36 +341,35 @@ class Timeline:
             raise ValueError(f"no step {step}")
         return end
 
-    def support_height(self, t: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """``z_s``, ``zd_s``, ``zdd_s`` at ``t`` (module doc), shape of ``t``."""
-        ta = np.asarray(t, dtype=np.float64)
-        z = np.full(ta.shape, self.base_height)
-        zd = np.zeros(ta.shape)
-        zdd = np.zeros(ta.shape)
+    @overload
+    def support_height(self, t: float) -> tuple[float, float, float]: ...
+
+    @overload
+    def support_height(self, t: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]: ...
+
+    def support_height(
+        self, t: float | FloatArray
+    ) -> tuple[float, float, float] | tuple[FloatArray, FloatArray, FloatArray]:
+        """``z_s``, ``zd_s``, ``zdd_s`` at ``t`` (module doc): floats for a float, arrays of
+        the shape of ``t`` for an array (the same arithmetic)."""
+        z: Any
+        zd: Any
+        zdd: Any
+        clip: Any
+        if isinstance(t, float):
+            tt: Any = t
+            z, zd, zdd = self.base_height, 0.0, 0.0
+            clip = _clip01
+        else:
+            tt = np.asarray(t, dtype=np.float64)
+            z, zd, zdd = np.full(tt.shape, self.base_height), np.zeros(tt.shape), np.zeros(tt.shape)
+            clip = _clip01_array
         for t0, t1, dz in self._blends:
             d = t1 - t0
-            q, dq, ddq = _smoothstep((ta - t0) / d)
+            q, dq, ddq = _smoothstep(clip((tt - t0) / d))
             z = z + dz * q
             zd = zd + (dz / d) * dq
             zdd = zdd + (dz / (d * d)) * ddq
-        return z, zd, zdd
-
-    def support_height_scalar(self, t: float) -> tuple[float, float, float]:
-        """Fast scalar :meth:`support_height`."""
-        z = self.base_height
-        zd = zdd = 0.0
-        for t0, t1, dz in self._blends:
-            if t <= t0:
-                continue
-            d = t1 - t0
-            if t >= t1:
-                z += dz
-                continue
-            s = (t - t0) / d
-            s2 = s * s
-            z += dz * s2 * s * (10.0 - 15.0 * s + 6.0 * s2)
-            zd += dz / d * 30.0 * s2 * (1.0 - s) ** 2
-            zdd += dz / (d * d) * 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s)
         return z, zd, zdd
 
     def evaluate(self, t: ArrayLike) -> References:
@@ -392,7 +402,7 @@ class Timeline:
                     zmp[lo:hi] = seg.zmp_override.eval(ts[lo:hi])
                 if seg.kind != "SSP" or seg.swing_traj is None:
                     continue
-                f = 0 if seg.swing == "l" else 1
+                f = 0 if seg.swing is LEFT else 1
                 ov = seg.swing_override
                 cut = hi if ov is None else lo + int(np.searchsorted(ts[lo:hi], ov[0], side="left"))
                 if cut > lo:

@@ -1,7 +1,8 @@
 """The MuJoCo simulation of the robot behind the controller's records interface.
 
 :class:`Simulator` owns an ``MjModel``/``MjData`` pair built by
-:func:`eventwalk.robot.model.compile_model`. The controller sees only
+:func:`eventwalk.sim.scene.compile_scene` (the robot on the ground and the terrain). The
+controller sees only
 :meth:`Simulator.read_sensors` (a :class:`~eventwalk.records.SensorRecord`, made from
 ``data.sensordata`` alone) and talks back through :meth:`Simulator.apply`
 (a :class:`~eventwalk.records.CommandRecord`); :meth:`Simulator.truth` is ground truth for
@@ -40,26 +41,24 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from eventwalk.config import SimConfig
 from eventwalk.records import CommandRecord, SensorRecord, Wrench
 from eventwalk.robot.model import (
-    SIDES,
-    compile_model,
     joint_slice,
     sensor_slices,
     sole_geom_names,
     standing_pose,
 )
 from eventwalk.robot.params import JOINT_NAMES, N_JOINTS, RobotParams
+from eventwalk.sim.scene import compile_scene
 from eventwalk.sim.terrain_types import Box
-
-FloatArray = NDArray[np.float64]
+from eventwalk.types import SIDES, FloatArray
 
 MAX_TILT_DEG = 45.0
 """Upper-body tilt (angle of its z axis from the vertical) beyond which the robot fell."""
@@ -88,8 +87,7 @@ class SimulationDiverged(RuntimeError):
     """Raised by :meth:`Simulator.step` when asked to continue a diverged simulation."""
 
 
-@dataclass(frozen=True, slots=True)
-class GroundTruth:
+class GroundTruth(NamedTuple):
     """Ground-truth state for logging and metrics (never given to the controller).
 
     Attributes:
@@ -113,15 +111,6 @@ class GroundTruth:
     foot_right_rpy: FloatArray
 
 
-# fast construction of the per-cycle frozen records (every field set, as their __init__ does)
-_new = object.__new__
-assert GroundTruth.__slots__ == (
-    "t", "base_pos", "base_rpy", "base_vel", "com", "foot_left", "foot_right",
-    "foot_left_rpy", "foot_right_rpy",
-)  # fmt: skip
-_TRUTH_SET = tuple(getattr(GroundTruth, f).__set__ for f in GroundTruth.__slots__)
-
-
 def mat_to_rpy(mat: ArrayLike) -> FloatArray:
     """Roll, pitch, yaw of a rotation matrix ``Rz(yaw) Ry(pitch) Rx(roll)`` (9 or 3x3)."""
     r00, _, _, r10, _, _, r20, r21, r22 = (
@@ -131,22 +120,6 @@ def mat_to_rpy(mat: ArrayLike) -> FloatArray:
     roll = math.atan2(r21, r22)
     yaw = math.atan2(r10, r00)
     return np.array([roll, pitch, yaw])
-
-
-assert SensorRecord.__slots__ == (
-    "t", "q", "qd", "imu_quat", "imu_gyro", "imu_accel", "ft_left", "ft_right", "sole_left",
-    "sole_right",
-)  # fmt: skip
-_SENSOR_SET = tuple(getattr(SensorRecord, f).__set__ for f in SensorRecord.__slots__)
-assert Wrench.__slots__ == ("force", "torque")
-_set_force, _set_torque = (getattr(Wrench, f).__set__ for f in Wrench.__slots__)
-
-
-def _wrench(force: FloatArray, torque: FloatArray) -> Wrench:
-    w = _new(Wrench)
-    _set_force(w, force)
-    _set_torque(w, torque)
-    return w
 
 
 def surface_height_at(boxes: Sequence[Box], x: float, y: float) -> float:
@@ -179,7 +152,7 @@ class Simulator:
         self.sim = sim
         self.terrain_boxes = tuple(terrain_boxes)
         self.seed = seed
-        self.model = compile_model(params, self.terrain_boxes, sim.physics_dt)
+        self.model = compile_scene(params, self.terrain_boxes, sim.physics_dt)
         self.data = mujoco.MjData(self.model)
         m = self.model
 
@@ -199,7 +172,7 @@ class Simulator:
         self._sl_gyro = sl["imu_gyro"]
         self._sl_accel = sl["imu_accel"]
 
-        # state layout (compile_model checked the joint order)
+        # state layout (compile_scene checked the joint order)
         self._qadr = np.array([m.joint(n).qposadr[0] for n in JOINT_NAMES])
         self._dofadr = np.array([m.joint(n).dofadr[0] for n in JOINT_NAMES])
         self._actadr = np.array([m.actuator(n).actadr[0] for n in JOINT_NAMES])
@@ -215,8 +188,8 @@ class Simulator:
         for g in range(m.ngeom):
             if m.geom_bodyid[g] != 0 and m.geom_contype[g] != 0 and g not in soles:
                 fall[g] = True
-        self._fall_geom = fall
-        self.sole_geoms = frozenset(soles)
+        self._fall_list: list[bool] = fall.tolist()
+        """Per geom: its contact with the world means a fall."""
 
         self._flags = int(m.opt.disableflags)
         self._flags_nosensor = self._flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
@@ -241,7 +214,6 @@ class Simulator:
         self._d_qvel = d.qvel
         self._d_xmat = d.xmat
         self._d_warning_number = d.warning.number
-        self._fall_list: list[bool] = fall.tolist()
         self.reset_standing()
 
     @staticmethod
@@ -337,22 +309,18 @@ class Simulator:
             mujoco.mju_mulQuat(tmp, quat, self._noise_quat[i])  # body-frame rotation error
             quat[:] = tmp
             self._noise_i = i + 1
-        rec = _new(SensorRecord)
-        (
-            set_t, set_q, set_qd, set_quat, set_gyro, set_accel, set_ftl, set_ftr, set_sl,
-            set_sr,
-        ) = _SENSOR_SET  # fmt: skip
-        set_t(rec, float(self.data.time))
-        set_q(rec, sd[self._sl_q])
-        set_qd(rec, sd[self._sl_qd])
-        set_quat(rec, quat)
-        set_gyro(rec, sd[self._sl_gyro])
-        set_accel(rec, sd[self._sl_accel])
-        set_ftl(rec, _wrench(sd[self._sl_lf], sd[self._sl_lt]))
-        set_ftr(rec, _wrench(sd[self._sl_rf], sd[self._sl_rt]))
-        set_sl(rec, sd[self._sl_sole_l])
-        set_sr(rec, sd[self._sl_sole_r])
-        return rec
+        return SensorRecord(
+            float(self.data.time),
+            sd[self._sl_q],
+            sd[self._sl_qd],
+            quat,
+            sd[self._sl_gyro],
+            sd[self._sl_accel],
+            Wrench(sd[self._sl_lf], sd[self._sl_lt]),
+            Wrench(sd[self._sl_rf], sd[self._sl_rt]),
+            sd[self._sl_sole_l],
+            sd[self._sl_sole_r],
+        )
 
     def apply(self, cmd: CommandRecord) -> None:
         """Set the joint position commands (clipped to the hardware ranges by MuJoCo).
@@ -445,20 +413,17 @@ class Simulator:
         lf, rf = self._feet
         ub = self._ub
         xpos, xmat = d.xpos, self._d_xmat
-        out = _new(GroundTruth)
-        (
-            set_t, set_pos, set_rpy, set_vel, set_com, set_fl, set_fr, set_fl_rpy, set_fr_rpy,
-        ) = _TRUTH_SET  # fmt: skip
-        set_t(out, float(d.time))
-        set_pos(out, xpos[ub].copy())
-        set_rpy(out, mat_to_rpy(xmat[ub]))
-        set_vel(out, self._d_qvel[0:3].copy())
-        set_com(out, d.subtree_com[ub].copy())
-        set_fl(out, xpos[lf].copy())
-        set_fr(out, xpos[rf].copy())
-        set_fl_rpy(out, mat_to_rpy(xmat[lf]))
-        set_fr_rpy(out, mat_to_rpy(xmat[rf]))
-        return out
+        return GroundTruth(
+            float(d.time),
+            xpos[ub].copy(),
+            mat_to_rpy(xmat[ub]),
+            self._d_qvel[0:3].copy(),
+            d.subtree_com[ub].copy(),
+            xpos[lf].copy(),
+            xpos[rf].copy(),
+            mat_to_rpy(xmat[lf]),
+            mat_to_rpy(xmat[rf]),
+        )
 
     def joint_torques(self) -> FloatArray:
         """The actuators' torque on each joint in the last physics step [N m], JOINT_NAMES
