@@ -19,7 +19,7 @@ def test_a_walk_longer_than_max_time_gets_the_time_it_needs() -> None:
     long = RunConfig(gait=dataclasses.replace(GaitConfig(), n_steps=100))
     fitted = cli.fit_max_time(long)
     assert fitted.sim.max_time > long.sim.max_time  # 100 steps need about 85 s, not 60
-    from eventwalk.control.controller import WalkingController
+    from eventwalk.walking.controller import WalkingController
 
     assert WalkingController(fitted).done_time <= fitted.sim.max_time
     short = RunConfig()

@@ -232,7 +232,7 @@ def _open_store(flag: str, db: Path, warn: Callable[[str], None]) -> Any:
 def fit_max_time(cfg: RunConfig) -> RunConfig:
     """``cfg`` with ``sim.max_time`` raised to cover the planned walk (the CLI's walks
     are never cut short; the library refuses a walk longer than ``sim.max_time``)."""
-    from eventwalk.control.controller import WalkingController
+    from eventwalk.walking.controller import WalkingController
 
     need = WalkingController(cfg).done_time
     if need <= cfg.sim.max_time:
@@ -349,7 +349,7 @@ def open_rerun(path: Path | None, spawn: bool, cfg: RunConfig, terrain: Any) -> 
         import_rerun,
         planned_footholds,
     )
-    from eventwalk.robot.model import compile_model
+    from eventwalk.sim.scene import compile_scene
     from eventwalk.sim.viewer import has_display
 
     try:
@@ -359,18 +359,20 @@ def open_rerun(path: Path | None, spawn: bool, cfg: RunConfig, terrain: Any) -> 
     if spawn and not has_display():
         raise UsageError("--rerun-spawn: no display (DISPLAY/WAYLAND_DISPLAY unset); write "
                          "the recording with --rerun PATH.rrd and open it where there is one")
-    model = compile_model(cfg.robot, terrain.boxes, cfg.sim.physics_dt)
+    model = compile_scene(cfg.robot, terrain.boxes, cfg.sim.physics_dt)
     footholds = planned_footholds(cfg.gait, terrain.start_height)
     return RerunRecorder(model, cfg.robot, footholds, path=path, spawn=spawn)
 
 
 def cmd_model(args: argparse.Namespace) -> int:
-    from eventwalk.robot.model import build_mjcf, compile_model, describe
+    from eventwalk.robot.model import compile_model, describe
+    from eventwalk.sim.scene import build_scene
 
     check_model_paths(args)
     cfg = config_of_args(args, RunConfig())
     params = cfg.robot
-    args.out.write_text(with_stand_keyframe(build_mjcf(params), cfg))
+    # the robot on the ground plane, as a viewer loads it, standing
+    args.out.write_text(with_stand_keyframe(build_scene(params), cfg))
     info = describe(compile_model(params))
     print(f"wrote {args.out}")
     print(f"mass {info['total_mass_kg']:.1f} kg, height {info['height_m']:.2f} m, "
@@ -386,8 +388,8 @@ def with_stand_keyframe(xml: str, cfg: RunConfig | None = None) -> str:
     (MuJoCo's simulate/viewer: load key 0)."""
     import xml.etree.ElementTree as ET
 
-    from eventwalk.control.controller import WalkingController
     from eventwalk.sim.simulator import Simulator
+    from eventwalk.walking.controller import WalkingController
 
     cfg = cfg or RunConfig()
     sim = Simulator(cfg.robot, cfg.sim)

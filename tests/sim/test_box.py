@@ -55,10 +55,10 @@ def test_turned_box_covers_its_rotated_footprint() -> None:
 def test_turned_box_in_the_model() -> None:
     import mujoco
 
-    from eventwalk.robot.model import compile_model
     from eventwalk.robot.params import RobotParams
+    from eventwalk.sim.scene import compile_scene
 
-    m = compile_model(RobotParams(), (Box((1.0, -0.5, 0.0), (2.0, 0.5, 0.05), yaw_deg=30.0),))
+    m = compile_scene(RobotParams(), (Box((1.0, -0.5, 0.0), (2.0, 0.5, 0.05), yaw_deg=30.0),))
     g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "terrain_0")
     half = np.radians(15.0)
     assert np.allclose(m.geom_quat[g], [np.cos(half), 0.0, 0.0, np.sin(half)], atol=1e-7)
