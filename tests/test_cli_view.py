@@ -26,7 +26,7 @@ def headless(monkeypatch: pytest.MonkeyPatch) -> None:
         (["walk", "--view", "native"], "--view native: no display"),
         (["walk", "--view"], "--view auto: no display"),
         (["walk", "--view", "vr"], "--view 'vr' is not one of auto, native, web"),
-        (["walk", "--rerun", "x.txt"], "--rerun x.txt: expected a .rrd"),
+        (["walk", "--rerun", "x.txt"], "--rerun x.txt: unknown extension '.txt', expected .rrd"),
         (["walk", "--rerun-spawn"], "--rerun-spawn: "),
         (["walk", "--rerun", "/no/such/folder/x.rrd"], "--rerun /no/such/folder/x.rrd"),
     ],

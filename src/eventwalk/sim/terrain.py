@@ -32,6 +32,13 @@ Terrain files (TOML, see :func:`load_toml`)::
     min = [-1.0, -0.6, 0.0]     # one corner [m]
     max = [1.05, 0.6, 0.05]     # the opposite corner [m]
     friction = 1.0              # optional, in (0, 5]
+    yaw_deg = 0.0               # optional, in (-90, 90]: the box turned about its centre
+
+An optional ``[course]`` table carries a benchmark course's gait and nuisances
+(:mod:`eventwalk.sim.course_table`); :func:`to_toml` writes a terrain with it.
+
+The file is a regular file of at most 1 MB (a FIFO or a device is refused at once), and no
+box may rise into the robot's start pose or float under it (:func:`check_start_pose`).
 """
 
 from __future__ import annotations
@@ -45,8 +52,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from eventwalk.config import ConfigError
+from eventwalk.config import ConfigError, GaitConfig
+from eventwalk.paths import read_bounded
 from eventwalk.robot.params import RobotParams
+from eventwalk.sim.course_table import CourseTable, parse_course_table
 from eventwalk.sim.terrain_types import Box
 
 _ROBOT = RobotParams()
@@ -73,8 +82,23 @@ MAX_BOX_SIZE = 100.0
 MAX_FRICTION = 5.0
 """Largest friction coefficient accepted from a terrain file."""
 
-_TOP_KEYS = ("box", "name")
-_BOX_KEYS = ("min", "max", "friction")
+START_FOOT_Y = 0.5 * GaitConfig().step_width
+"""The feet's lateral positions at the start, ``y = +-START_FOOT_Y`` [m] (default gait)."""
+START_HEIGHT_ABOVE_GROUND = (
+    _ROBOT.ankle_height + _ROBOT.shank_length + _ROBOT.thigh_length + _ROBOT.pelvis_to_hip
+    + _ROBOT.neck_height + 0.25
+)
+"""The standing robot's height above its ground, head included [m] (about 1.8 m)."""
+START_FOOTPRINT = (
+    (-SOLE_BACK, SOLE_FRONT),
+    (-START_FOOT_Y - 0.5 * _ROBOT.sole_width, START_FOOT_Y + 0.5 * _ROBOT.sole_width),
+)
+"""``(x range, y range)`` covered by the soles at the start pose [m]."""
+_EPS = 1e-9
+MAX_TERRAIN_FILE_BYTES = 1_000_000
+
+_TOP_KEYS = ("box", "name", "course")
+_BOX_KEYS = ("min", "max", "friction", "yaw_deg")
 _AXES = "xyz"
 
 
@@ -88,7 +112,7 @@ class TerrainError(ConfigError):
 def _surface(boxes: tuple[Box, ...], x: float, y: float) -> float:
     top = 0.0
     for b in boxes:
-        if b.min[0] <= x <= b.max[0] and b.min[1] <= y <= b.max[1]:
+        if b.covers(x, y):
             top = max(top, float(b.max[2]))
     return top
 
@@ -99,6 +123,8 @@ class Terrain:
 
     name: str
     boxes: tuple[Box, ...] = ()
+    course: CourseTable | None = None
+    """The gait and nuisances of a benchmark course (``None``: a plain terrain)."""
     start_height: float = field(init=False)
     """The highest surface at ``x = 0, y = 0`` (where the robot starts) [m]."""
 
@@ -119,6 +145,7 @@ class Terrain:
                     "min": [float(v) for v in b.min],
                     "max": [float(v) for v in b.max],
                     "friction": float(b.friction),
+                    **({"yaw_deg": b.yaw_deg} if b.yaw_deg else {}),
                 }
                 for b in self.boxes
             ],
@@ -252,7 +279,62 @@ def _parse_box(where: str, raw: object) -> Box:
         raise TerrainError(
             f"{where}: 'friction' = {friction!r} is out of range (0, {MAX_FRICTION:g}]"
         )
-    return Box(lo, hi, float(friction))
+    yaw = raw.get("yaw_deg", 0.0)
+    if not _is_number(yaw):
+        raise TerrainError(f"{where}: 'yaw_deg' must be a number, got {yaw!r}")
+    if not (math.isfinite(yaw) and -90.0 < yaw <= 90.0):
+        raise TerrainError(f"{where}: 'yaw_deg' = {yaw!r} is out of range (-90, 90]")
+    return Box(lo, hi, float(friction), float(yaw))
+
+
+def _over_footprint(b: Box) -> bool:
+    (x0, x1), (y0, y1) = START_FOOTPRINT
+    return b.min[0] < x1 and b.max[0] > x0 and b.min[1] < y1 and b.max[1] > y0
+
+
+def _carried(b: Box, boxes: tuple[Box, ...]) -> bool:
+    """Whether ``b`` stands on the ground or on another box."""
+    if b.min[2] <= _EPS:
+        return True
+    return any(
+        o is not b and o.min[2] < b.min[2] <= o.max[2] + _EPS
+        and o.min[0] < b.max[0] and o.max[0] > b.min[0]
+        and o.min[1] < b.max[1] and o.max[1] > b.min[1]
+        for o in boxes
+    )
+
+
+def check_start_pose(boxes: tuple[Box, ...], head: str = "terrain") -> None:
+    """:class:`TerrainError` naming the box (1-based) that rises into the robot's start
+    pose (the legs and feet above :data:`START_FOOTPRINT`), floats above the ground under
+    it, or leaves a sole without ground at the start height."""
+    start = _surface(boxes, 0.0, 0.0)
+    top = start + START_HEIGHT_ABOVE_GROUND
+    (x0, x1), (y0, y1) = START_FOOTPRINT
+    where = f"x in [{x0:g}, {x1:g}], y in [{y0:g}, {y1:g}]"
+    for k, b in enumerate(boxes, start=1):
+        if not _over_footprint(b):
+            continue
+        if b.max[2] > start + _EPS and b.min[2] < top:
+            raise TerrainError(
+                f"{head}: box {k} (z {b.min[2]:g} to {b.max[2]:g}) rises into the robot's "
+                f"start pose (its feet at {where}, standing at z = {start:g})"
+            )
+        if not _carried(b, boxes):
+            raise TerrainError(
+                f"{head}: box {k} floats above the ground under the robot's start (its "
+                f"bottom is at z = {b.min[2]:g} m and no box carries it)"
+            )
+    for side, y in (("left", START_FOOT_Y), ("right", -START_FOOT_Y)):
+        for cx in (x0, x1):
+            for cy in (y - 0.5 * _ROBOT.sole_width, y + 0.5 * _ROBOT.sole_width):
+                z = _surface(boxes, cx, cy)
+                if abs(z - start) > _EPS:
+                    raise TerrainError(
+                        f"{head}: the {side} sole at the start has ground at z = {z:g} under "
+                        f"its corner ({cx:g}, {cy:g}), not the start height z = {start:g}: "
+                        "a box must carry both feet"
+                    )
 
 
 def load_toml(path: str | Path) -> Terrain:
@@ -260,9 +342,9 @@ def load_toml(path: str | Path) -> Terrain:
     p = Path(path)
     head = f"terrain file {p}"
     try:
-        data = p.read_bytes()
-    except FileNotFoundError:
-        raise TerrainError(f"{head}: not found") from None
+        data = read_bounded("terrain file", p, MAX_TERRAIN_FILE_BYTES)
+    except ConfigError as e:
+        raise TerrainError(str(e)) from None
     except OSError as e:
         raise TerrainError(f"{head}: cannot read: {e.strerror or e}") from None
     try:
@@ -302,7 +384,31 @@ def load_toml(path: str | Path) -> Terrain:
     if not raw_boxes:
         raise TerrainError(f"{head}: no boxes (add at least one [[box]] table)")
     boxes = tuple(_parse_box(f"{head}: box {i}", b) for i, b in enumerate(raw_boxes, start=1))
-    return Terrain(name, boxes)
+    check_start_pose(boxes, head)
+    course = None
+    if "course" in doc:
+        try:
+            course = parse_course_table(f"{head}: [course]", doc["course"])
+        except ConfigError as e:
+            raise TerrainError(str(e)) from None
+    return Terrain(name, boxes, course)
+
+
+def to_toml(terrain: Terrain) -> str:
+    """``terrain`` as terrain-file text (:func:`load_toml` reads it back to equal boxes)."""
+    out = [f"name = {json.dumps(terrain.name)}", ""]
+    if terrain.course is not None:
+        out += [terrain.course.to_toml()]
+    for b in terrain.boxes:
+        out += [
+            "[[box]]",
+            f"min = [{', '.join(repr(float(v)) for v in b.min)}]",
+            f"max = [{', '.join(repr(float(v)) for v in b.max)}]",
+            f"friction = {float(b.friction)!r}",
+            *([f"yaw_deg = {b.yaw_deg!r}"] if b.yaw_deg else []),
+            "",
+        ]
+    return "\n".join(out)
 
 
 def parse_terrain(spec: str, height: float | None = None) -> Terrain:
