@@ -286,7 +286,7 @@ def test_model_paths(argv: list[str], needle: str, scratch: Path,
 # -- sweep --------------------------------------------------------------------------------
 
 SWEEP_CASES = [
-    (["--mode", "fast"], "is not one of normal, impact, impact+glide, all"),
+    (["--mode", "fast"], "is not one of normal, impact, impact+glide, impact+glide+height, all"),
     (["--start", "-0.01"], "--start -0.01 is out of range [0, 0.3]"),
     (["--start", "inf"], "--start inf is out of range"),
     (["--stop", "0.5"], "--stop 0.5 is out of range [0, 0.3]"),

@@ -62,7 +62,7 @@ def test_a_diverged_simulation_is_exit_3_with_its_result(
     assert json.loads(j.read_text())["failure"].startswith("diverged")
 
 
-LIMIT = {"normal": 0.002, "impact": 0.004, "impact+glide": 0.004}
+LIMIT = {"normal": 0.002, "impact": 0.004, "impact+glide": 0.004, "impact+glide+height": 0.006}
 
 
 def _fake_platform_run_fn(base: Any = None, seed: int = 0) -> Any:
