@@ -10,6 +10,7 @@ parameters. The textures, the light and the off-screen buffer size are for the r
 
 from __future__ import annotations
 
+import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 
@@ -85,6 +86,7 @@ def build_scene(
                     "name": f"terrain_{i}", "class": "world", "type": "box",
                     "pos": _f(*box.center), "size": _f(*box.half_size), "material": "terrain",
                     "friction": _f(box.friction, 0.005, 0.0001),
+                    **({"euler": _f(0.0, 0.0, math.radians(box.yaw_deg))} if box.yaw_deg else {}),
                 },
             )
         )  # fmt: skip

@@ -32,6 +32,10 @@ Terrain files (TOML, see :func:`load_toml`)::
     min = [-1.0, -0.6, 0.0]     # one corner [m]
     max = [1.05, 0.6, 0.05]     # the opposite corner [m]
     friction = 1.0              # optional, in (0, 5]
+    yaw_deg = 0.0               # optional, in (-90, 90]: the box turned about its centre
+
+An optional ``[course]`` table carries a benchmark course's gait and nuisances
+(:mod:`eventwalk.sim.course_table`); :func:`to_toml` writes a terrain with it.
 """
 
 from __future__ import annotations
@@ -47,6 +51,7 @@ from typing import Any
 
 from eventwalk.config import ConfigError
 from eventwalk.robot.params import RobotParams
+from eventwalk.sim.course_table import CourseTable, parse_course_table
 from eventwalk.sim.terrain_types import Box
 
 _ROBOT = RobotParams()
@@ -73,8 +78,8 @@ MAX_BOX_SIZE = 100.0
 MAX_FRICTION = 5.0
 """Largest friction coefficient accepted from a terrain file."""
 
-_TOP_KEYS = ("box", "name")
-_BOX_KEYS = ("min", "max", "friction")
+_TOP_KEYS = ("box", "name", "course")
+_BOX_KEYS = ("min", "max", "friction", "yaw_deg")
 _AXES = "xyz"
 
 
@@ -88,7 +93,7 @@ class TerrainError(ConfigError):
 def _surface(boxes: tuple[Box, ...], x: float, y: float) -> float:
     top = 0.0
     for b in boxes:
-        if b.min[0] <= x <= b.max[0] and b.min[1] <= y <= b.max[1]:
+        if b.covers(x, y):
             top = max(top, float(b.max[2]))
     return top
 
@@ -99,6 +104,8 @@ class Terrain:
 
     name: str
     boxes: tuple[Box, ...] = ()
+    course: CourseTable | None = None
+    """The gait and nuisances of a benchmark course (``None``: a plain terrain)."""
     start_height: float = field(init=False)
     """The highest surface at ``x = 0, y = 0`` (where the robot starts) [m]."""
 
@@ -119,6 +126,7 @@ class Terrain:
                     "min": [float(v) for v in b.min],
                     "max": [float(v) for v in b.max],
                     "friction": float(b.friction),
+                    **({"yaw_deg": b.yaw_deg} if b.yaw_deg else {}),
                 }
                 for b in self.boxes
             ],
@@ -252,7 +260,12 @@ def _parse_box(where: str, raw: object) -> Box:
         raise TerrainError(
             f"{where}: 'friction' = {friction!r} is out of range (0, {MAX_FRICTION:g}]"
         )
-    return Box(lo, hi, float(friction))
+    yaw = raw.get("yaw_deg", 0.0)
+    if not _is_number(yaw):
+        raise TerrainError(f"{where}: 'yaw_deg' must be a number, got {yaw!r}")
+    if not (math.isfinite(yaw) and -90.0 < yaw <= 90.0):
+        raise TerrainError(f"{where}: 'yaw_deg' = {yaw!r} is out of range (-90, 90]")
+    return Box(lo, hi, float(friction), float(yaw))
 
 
 def load_toml(path: str | Path) -> Terrain:
@@ -302,7 +315,30 @@ def load_toml(path: str | Path) -> Terrain:
     if not raw_boxes:
         raise TerrainError(f"{head}: no boxes (add at least one [[box]] table)")
     boxes = tuple(_parse_box(f"{head}: box {i}", b) for i, b in enumerate(raw_boxes, start=1))
-    return Terrain(name, boxes)
+    course = None
+    if "course" in doc:
+        try:
+            course = parse_course_table(f"{head}: [course]", doc["course"])
+        except ConfigError as e:
+            raise TerrainError(str(e)) from None
+    return Terrain(name, boxes, course)
+
+
+def to_toml(terrain: Terrain) -> str:
+    """``terrain`` as terrain-file text (:func:`load_toml` reads it back to equal boxes)."""
+    out = [f"name = {json.dumps(terrain.name)}", ""]
+    if terrain.course is not None:
+        out += [terrain.course.to_toml()]
+    for b in terrain.boxes:
+        out += [
+            "[[box]]",
+            f"min = [{', '.join(repr(float(v)) for v in b.min)}]",
+            f"max = [{', '.join(repr(float(v)) for v in b.max)}]",
+            f"friction = {float(b.friction)!r}",
+            *([f"yaw_deg = {b.yaw_deg!r}"] if b.yaw_deg else []),
+            "",
+        ]
+    return "\n".join(out)
 
 
 def parse_terrain(spec: str, height: float | None = None) -> Terrain:
