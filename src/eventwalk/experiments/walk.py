@@ -22,11 +22,11 @@ from typing import Any
 import numpy as np
 
 from eventwalk.config import RunConfig
-from eventwalk.control.controller import WalkingController
 from eventwalk.records import FloatArray
 from eventwalk.robot.params import RobotParams
 from eventwalk.sim.simulator import Simulator
 from eventwalk.sim.terrain import Terrain
+from eventwalk.walking.controller import WalkingController
 
 PHASES = ("DSP", "SSP", "impact", "glide")
 LOG_COLUMNS = (
