@@ -5,7 +5,9 @@ log) for each mode on ``flat()`` and on ``platform(0.05)``, or compares a new ru
 recording. Timings (wall time, real-time factor) are left out.
 
 Run: ``python benchmarks/regress_walk.py record OUT.npz`` before a change and
-``python benchmarks/regress_walk.py compare OUT.npz`` after it.
+``python benchmarks/regress_walk.py compare OUT.npz`` after it. ``--paper`` runs the paper's
+controller (:func:`eventwalk.paper.paper_config`: every switch of ``BEYOND_PAPER`` off),
+which must stay bit-identical to a recording of the code before the switches existed.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ import numpy as np
 
 from eventwalk.config import MODES, GaitConfig, RunConfig
 from eventwalk.experiments.walk import run_walk
+from eventwalk.paper import paper_config
 from eventwalk.sim.terrain import Terrain, flat, platform
 
 TIMING = ("wall_time_s", "realtime_factor")
@@ -31,11 +34,12 @@ def cases() -> list[tuple[str, str, Terrain]]:
             for m in MODES]
 
 
-def run_all() -> dict[str, tuple[dict[str, Any], np.ndarray]]:
+def run_all(paper: bool = False) -> dict[str, tuple[dict[str, Any], np.ndarray]]:
     g = dataclasses.replace(GaitConfig(), n_steps=4)
     out = {}
     for mode, name, terrain in cases():
-        r, log = run_walk(RunConfig(mode=mode, gait=g), terrain)
+        cfg = RunConfig(mode=mode, gait=g)
+        r, log = run_walk(paper_config(cfg) if paper else cfg, terrain)
         assert log is not None
         d = {k: v for k, v in r.to_dict().items() if k not in TIMING}
         out[f"{mode}|{name}"] = (d, log.data)
@@ -66,8 +70,9 @@ def main() -> None:
     ap.add_argument("action", choices=("record", "compare"))
     ap.add_argument("file")
     ap.add_argument("--tol", type=float, default=1e-6, help="on the result's floats")
+    ap.add_argument("--paper", action="store_true", help="the paper's controller (switches off)")
     args = ap.parse_args()
-    res = run_all()
+    res = run_all(args.paper)
     if args.action == "record":
         np.savez_compressed(
             args.file,

@@ -118,8 +118,8 @@ def test_section_validate_methods_remain() -> None:
 
 def test_digest_of_the_defaults_is_unchanged() -> None:
     # the store keys runs by this digest: a default changed on purpose changes it (and the
-    # sweeps recompute); the validation layer must not
-    assert RunConfig().digest() == "81da6c3d5d9e4368"
+    # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper)
+    assert RunConfig().digest() == "e538258fc398935a"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

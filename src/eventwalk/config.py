@@ -239,6 +239,22 @@ class EventConfig:
     stop_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.05
     """Duration of the impact phase's stop trajectory of the swing foot [s] (at most the
     rest of the SSP)."""
+    partial_foothold: bool = True
+    """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): keep the ZMP on the part of a
+    standing foot's sole that carries load when its CoP cannot reach the reference (a heel
+    or toe on an edge; control/foot_support.py, phases/partial_foothold.py). Event-based
+    modes only."""
+    toe_touch_settle: bool = True
+    """Beyond the paper: an early contact of the toe segment alone (a toe on a step's edge)
+    stops the swing foot at its planned height, not where it touched (phases/impact.py)."""
+    partial_cop_error: Annotated[float, Range(0.005, 0.1, "m")] = 0.025
+    """CoP error along the sole above which a loaded foot counts as partially supported [m]."""
+    partial_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.04
+    """How long that error must last [s]."""
+    partial_load: Annotated[float, Range(0.0, 1.0)] = 0.6
+    """Share of the robot's weight the foot must carry for the test."""
+    partial_margin: Annotated[float, Range(0.0, 0.05, "m")] = 0.015
+    """The ZMP is kept this far inside the supported part of the sole [m]."""
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` unless every field is in its range."""

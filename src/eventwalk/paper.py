@@ -17,7 +17,7 @@ import dataclasses
 
 from eventwalk.config import RunConfig
 
-BEYOND_PAPER: tuple[str, ...] = ()
+BEYOND_PAPER: tuple[str, ...] = ("events.partial_foothold", "events.toe_touch_settle")
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
 paper; each is a ``bool``, ``True`` by default."""
 

@@ -192,3 +192,28 @@ def test_kinks_are_the_segment_boundaries() -> None:
     s = tl.segments
     k = tl.kinks(s[2].t0, s[5].t1)
     np.testing.assert_allclose(k, [s[3].t0, s[4].t0, s[5].t0])
+
+
+def test_limit_support_clamps_that_placement_only() -> None:
+    from eventwalk.planning.support_limits import SupportLimit
+    from eventwalk.types import Side
+
+    tl = _timeline()
+    fs = tl.footsteps
+    k = next(i for i, f in enumerate(fs) if f.side is Side.RIGHT)  # the first right step
+    ssp_k = next(s for s in tl.segments if s.kind == "SSP" and s.step == k)
+    stand = next(s for s in tl.segments if s.kind == "SSP" and s.step == k + 1)
+    later = next(s for s in tl.segments if s.kind == "SSP" and s.step == k + 3)
+    x = float(fs[k].pos[0])
+    before_later = later.zmp0.copy()
+    # the right foot, put down at step k, is supported on [0.05, 0.15] only (a toe on a step)
+    tl.limit_support(Side.RIGHT, ssp_k.t1 + 0.01, SupportLimit.with_margin(-1, 0.05, 0.15, 0.015))
+    assert tl.support_limits[Side.RIGHT].placement == k
+    # the SSP standing on it: heel point x - 0.03 -> x + 0.065, toe point x + 0.07 stays
+    assert stand.zmp0[0] == pytest.approx(x + 0.065)
+    assert stand.zmp1[0] == pytest.approx(x + 0.07)
+    # the DSP before it ends where that SSP starts (continuous ZMP)
+    dsp = next(s for s in tl.segments if s.kind == "DSP" and s.t1 == stand.t0)
+    assert dsp.zmp1 == pytest.approx(stand.zmp0)
+    # the next placement of the right foot plans on the whole sole again
+    assert later.zmp0 == pytest.approx(before_later)

@@ -55,8 +55,8 @@ def test_turned_box_covers_its_rotated_footprint() -> None:
 def test_turned_box_in_the_model() -> None:
     import mujoco
 
-    from eventwalk.sim.scene import compile_scene
     from eventwalk.robot.params import RobotParams
+    from eventwalk.sim.scene import compile_scene
 
     m = compile_scene(RobotParams(), (Box((1.0, -0.5, 0.0), (2.0, 0.5, 0.05), yaw_deg=30.0),))
     g = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "terrain_0")

@@ -63,6 +63,7 @@ from eventwalk.experiments.scenarios import (
 )
 from eventwalk.experiments.store import RunStore
 from eventwalk.experiments.sweep import SweepProgress, SweepResult, sweep_heights
+from eventwalk.paper import paper_config
 from eventwalk.sim.terrain import DEFAULT_EDGE, DEFAULT_OBSTACLE_HEIGHT, DEFAULT_OBSTACLE_X
 
 QUICK_INCREMENT = 0.005
@@ -290,10 +291,12 @@ def _walk_command(
         mode=spec.mode,
         gait=GaitConfig(n_steps=g.n_steps, step_length=g.step_length, step_time=g.step_time),
     )
-    if cli != mode_config(spec.mode, base):
+    wanted = mode_config(spec.mode, base)
+    paper = cli != wanted and paper_config(cli) == wanted
+    if cli != wanted and not paper:
         return None
     return (
-        f"eventwalk walk --mode {spec.mode} --terrain {spec.scenario} "
+        f"eventwalk walk --mode {spec.mode} --terrain {spec.scenario}{' --paper' * paper} "
         f"--height {spec.height_m:g} --steps {g.n_steps} --step-length {g.step_length:g} "
         f"--step-time {g.step_time:g} --seed {spec.seed} {flag} {shlex.quote(str(path))}"
     )
@@ -454,7 +457,7 @@ def reproduce(
     s = settings
     out = Path(s.out)
     out.mkdir(parents=True, exist_ok=True)
-    base = s.base
+    base = paper_config(s.base)  # Table 1 is the paper's experiment: every switch off
     cmd = s.command or f"eventwalk reproduce --out {shlex.quote(str(out))}" + (
         " --quick" if s.quick else "") + f" --workers {s.workers}"
     edge_step = drop_step(base)

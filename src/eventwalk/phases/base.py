@@ -28,6 +28,7 @@ from typing import Any, ClassVar, NamedTuple
 
 from eventwalk.config import RunConfig
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
+from eventwalk.planning.support_limits import FootSupport
 from eventwalk.types import SIDES, FloatArray, PhaseName, Side
 
 Vec3 = tuple[float, float, float]
@@ -108,10 +109,15 @@ class PhaseFeedback(NamedTuple):
             actually stopped.
         swing_offset: each foot's latest vertical offset by the force control's lowering
             (the glide's descent) [m].
+        support: the partial footholds found this cycle (foot, supported part of its sole;
+            :mod:`eventwalk.control.foot_support`), usually none.
+        soles: each foot's sole switch forces ``(heel, toe)`` [N].
     """
 
     feet_measured: dict[Side, Vec3]
     swing_offset: dict[Side, float]
+    support: tuple[tuple[Side, FootSupport], ...] = ()
+    soles: dict[Side, tuple[float, float]] | None = None
 
 
 NO_FEEDBACK = PhaseFeedback({}, {s: 0.0 for s in SIDES})

@@ -32,6 +32,7 @@ from eventwalk.phases.base import (
 from eventwalk.phases.dsp import DSP
 from eventwalk.phases.glide import Glide
 from eventwalk.phases.impact import Impact
+from eventwalk.phases.partial_foothold import PartialFoothold
 from eventwalk.phases.ssp import SSP
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
 from eventwalk.types import PhaseName, Side
@@ -65,6 +66,12 @@ class PhaseMachine:
             PhaseName.GLIDE: Glide(),
         }
         self.phases.update(extra_phases or {})
+        ev = cfg.events
+        self.partial: PartialFoothold | None = (
+            PartialFoothold(ev.partial_margin)
+            if ev.partial_foothold and cfg.impact_enabled else None
+        )
+        """Beyond the paper: the ZMP kept on a partial foothold (event-based modes)."""
         self.ctx = PhaseContext(cfg=cfg, pattern=pattern)
         self.current: Phase = self.phases[PhaseName.DSP]
         self.pending: list[StepInfo] = []
@@ -104,6 +111,8 @@ class PhaseMachine:
             folded += self.current.exit(ctx, sample)
             self.current = self.phases[nxt]
             self.current.enter(ctx, sample)
+            sample = self.pattern.sample(t)
+        if self.partial is not None and self.partial.apply(ctx, self.current.name):
             sample = self.pattern.sample(t)
         cmd = self.current.command(ctx, sample)
         if folded:

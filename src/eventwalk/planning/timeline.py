@@ -47,6 +47,7 @@ from numpy.typing import ArrayLike
 from eventwalk.config import GaitConfig
 from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps, other_side
 from eventwalk.planning.load import support_share_left
+from eventwalk.planning.support_limits import SupportLimit, clamp_zmp
 from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory, swing_trajectory
 from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
 from eventwalk.types import FloatArray, Side
@@ -196,6 +197,8 @@ class Timeline:
         self.right0 = as_point(right0, "right0")
         self.base_height = 0.5 * float(self.left0[2] + self.right0[2])
         self.segments: list[Segment] = []
+        self.support_limits: dict[Side, SupportLimit] = {}
+        """Partial footholds: each foot's supported part (:meth:`limit_support`)."""
         self._build_times(float(t_start))
         self._assign_geometry()
 
@@ -252,12 +255,21 @@ class Timeline:
         prev_zp = self.base_height
         prev_support: Side | str = "both"
         height = self.base_height
+        placed = {Side.LEFT: -1, Side.RIGHT: -1}
+
+        def on_support(point: FloatArray, side: Side) -> FloatArray:
+            limit = self.support_limits.get(side)
+            if limit is None or limit.placement != placed[side]:
+                return point
+            return clamp_zmp(point, float(pos[side][0]), limit)
+
         for seg in self.segments:
             seg.left, seg.right = pos[Side.LEFT], pos[Side.RIGHT]
             if seg.kind == "SSP":
                 swing = fs[seg.step].side
                 stance = other_side(swing)
                 heel, toe = stance_zmp(pos[stance], stance, g)
+                heel, toe = on_support(heel, stance), on_support(toe, stance)
                 seg.stance = seg.previous = stance
                 seg.swing = swing
                 seg.zmp0, seg.zmp1 = _frozen(heel), _frozen(toe)
@@ -267,6 +279,7 @@ class Timeline:
                     pos[swing], fs[seg.step].pos, seg.ramp_t1 - seg.t0, g.swing_height
                 )
                 pos[swing] = fs[seg.step].pos
+                placed[swing] = seg.step
                 prev_zmp, prev_zp, prev_support = toe, seg.zp0, stance
                 seg.height_from = seg.height_to = height
             else:
@@ -274,6 +287,7 @@ class Timeline:
                 if seg.step < n:
                     takes_load = other_side(fs[seg.step].side)
                     target = stance_zmp(pos[takes_load], takes_load, g)[0]
+                    target = on_support(target, takes_load)
                     zp_target = float(pos[takes_load][2])
                 else:
                     target = between_feet(pos[Side.LEFT], pos[Side.RIGHT])
@@ -442,6 +456,17 @@ class Timeline:
             q = self.footsteps[j].pos.copy()
             q[2] = p[2]
             self.footsteps[j] = self.footsteps[j].with_pos(q)
+        self._assign_geometry()
+
+    def limit_support(self, side: Side, t: float, limit: SupportLimit) -> None:
+        """Keep the ZMP planned on foot ``side`` in ``limit`` (eq. S3 of
+        :mod:`~eventwalk.planning.support_limits`) while it stands where it was put down
+        last before ``t`` (``limit.placement`` is replaced by that footstep's index)."""
+        placement = -1
+        for seg in self.segments:
+            if seg.kind == "SSP" and seg.t0 <= t and self.footsteps[seg.step].side is side:
+                placement = seg.step
+        self.support_limits[side] = limit._replace(placement=placement)
         self._assign_geometry()
 
     def shift_after(self, t: float, dt: float) -> None:

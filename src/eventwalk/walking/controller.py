@@ -10,6 +10,7 @@ records (the cycle's state between cycles is the controller's, assigned only in
                  -> estimation         Estimate        IMU, kinematics, F/T -> ZMP, CoM
                  -> swing lowering     SwingLowering   the glide's force-controlled descent
                  -> stabilizer         FootOffsets     inclination, load split, admittance
+                 -> foot support       FootSupport     partial footholds (beyond the paper)
                  -> foot heights       FootOffsets     + descent and swing-height feedback
                  -> body lowering      Command         the glide's share of the descent
                  -> leg targets        LegTargets      body and ankle poses
@@ -34,6 +35,7 @@ from eventwalk.config import RunConfig
 from eventwalk.control import ik
 from eventwalk.control.contact import Contact, ContactDetector
 from eventwalk.control.estimation import Estimate, StateEstimator
+from eventwalk.control.foot_support import FootSupport, FootSupportEstimator
 from eventwalk.control.kinematics import Rows9, rpy_to_rows
 from eventwalk.control.lumping import lump_three_mass
 from eventwalk.control.stabilizer import FootOffsets, FootTask, Inclination, Stabilizer
@@ -60,6 +62,11 @@ REACH_MARGIN = math.radians(6.0)
 COM_CORRECTION_GAIN = 0.5
 """Share of the whole-body CoM error corrected per cycle by the IK's body position."""
 _KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in SIDES}
+
+
+def _pair(sole: FloatArray) -> tuple[float, float]:
+    heel, toe = sole.tolist()
+    return float(heel), float(toe)
 
 
 class SwingLowering(NamedTuple):
@@ -129,6 +136,11 @@ class WalkingController:
             cfg.control, float(self.estimator.model.body_mass.sum()), self.dt,
             swing_yield=cfg.impact_enabled,
         )  # fmt: skip
+        ev = cfg.events
+        self.foot_support = (
+            FootSupportEstimator(ev, p, self.stabilizer.weight, self.dt)
+            if ev.partial_foothold and cfg.impact_enabled else None
+        )  # beyond the paper: partial footholds (event-based modes)
         self._toe_off = ToeOff(p)
         self._knee_lo = p.software_range("l_knee")[0]
         # the state carried from one cycle to the next (assigned in ``step`` only)
@@ -174,6 +186,7 @@ class WalkingController:
         est = self._estimate(s, cmd, contact)
         lowering = self._lower_swing(cmd, est)
         offsets = self._stabilize(s, cmd, contact, est, lowering)
+        support = self._foot_support(s.t, cmd, contact, est, lowering)
         offsets = self._foot_heights(cmd, est, contact, offsets, lowering)
         cmd = self._lower_body(cmd)
         targets = self._leg_targets(cmd, offsets)
@@ -185,7 +198,7 @@ class WalkingController:
         self._q_last = sol.q
         self.joint_limit |= sol.limited
         self.limited_joints.update(sol.limited_joints)
-        self._feedback = self._phase_feedback(est, lowering)
+        self._feedback = self._phase_feedback(est, lowering, support, s)
         self.telemetry = self._telemetry(cmd, contact, est, offsets, com, sol.limited)
         return CommandRecord(sol.q, qd)
 
@@ -253,6 +266,32 @@ class WalkingController:
                 cop_ref[1], est.fz_right, est.cop_right,
             ),
         )  # fmt: skip
+
+    def _foot_support(
+        self, t: float, cmd: Command, contact: Contact, est: Estimate,
+        lowering: SwingLowering | None,
+    ) -> tuple[tuple[Side, FootSupport], ...]:
+        """Partial footholds of the standing feet (:class:`FootSupportEstimator`)."""
+        if self.foot_support is None:
+            return ()
+        refs = self._cop_refs(t, cmd)
+        loading = self.pattern.timeline.segment_at(t).stance  # a DSP: the foot taking load
+        out = []
+        for i, side in enumerate(SIDES):
+            standing = (
+                (cmd.phase == PhaseName.SSP or (cmd.phase == PhaseName.DSP and loading is side))
+                and cmd.force_controlled(side) and cmd.swing is not side
+                and (lowering is None or lowering.side is not side)
+            )  # not in the impact or glide phases, whose CoPs are in transition
+            cop = est.cop_left if side is Side.LEFT else est.cop_right
+            fz = est.fz_left if side is Side.LEFT else est.fz_right
+            found = self.foot_support.update(
+                side, standing and contact.state[side], fz, cop[0], refs[i][0],
+                float(cmd.foot(side)[0]),
+            )
+            if found is not None:
+                out.append((side, found))
+        return tuple(out)
 
     def _cop_refs(self, t: float, cmd: Command) -> tuple[XY, XY]:
         """Each foot's reference CoP: the ZMP, or in double support its end of the ramp."""
@@ -383,7 +422,11 @@ class WalkingController:
         self._qn_prev = qn
         return self._qd.copy()
 
-    def _phase_feedback(self, est: Estimate, lowering: SwingLowering | None) -> PhaseFeedback:
+    def _phase_feedback(
+        self, est: Estimate, lowering: SwingLowering | None,
+        support: tuple[tuple[Side, FootSupport], ...] = (),
+        sensors: SensorRecord | None = None,
+    ) -> PhaseFeedback:
         """Where the feet are (ground points by the kinematics from the supporting foot) and
         the latest lowering of each foot, for the phases of the next cycle."""
         ah = self.robot.ankle_height
@@ -394,6 +437,10 @@ class WalkingController:
         return PhaseFeedback(
             {Side.LEFT: (al[0], al[1], al[2] - ah), Side.RIGHT: (ar[0], ar[1], ar[2] - ah)},
             offset,
+            support,
+            None if sensors is None else {
+                Side.LEFT: _pair(sensors.sole_left), Side.RIGHT: _pair(sensors.sole_right)
+            },
         )
 
     def _telemetry(
