@@ -244,10 +244,14 @@ class EventConfig:
     standing foot's sole that carries load when its CoP cannot reach the reference (a heel
     or toe on an edge; control/foot_support.py, phases/partial_foothold.py). Event-based
     modes only."""
-    toe_touch_settle: bool = True
-    """Beyond the paper: an early contact of the toe segment alone (a toe on a step's edge)
-    stops the swing foot at its planned height, not where it touched (phases/impact.py)."""
-    partial_cop_error: Annotated[float, Range(0.005, 0.1, "m")] = 0.025
+    glide_deadband: bool = True
+    """Beyond the paper: the glide's foothold rule (eq. 8) is weighted by how far the swing
+    foot has been lowered, zero within ``deadband_height`` (planning/deadband.py)."""
+    deadband_height: Annotated[float, Range(0.0, 0.05, "m")] = 0.01
+    """Descent below the planned height that moves no foothold [m]."""
+    deadband_ramp: Annotated[float, Range(0.0, 0.05, "m")] = 0.01
+    """Further descent over which the rule is blended in [m]."""
+    partial_cop_error: Annotated[float, Range(0.005, 0.1, "m")] = 0.03
     """CoP error along the sole above which a loaded foot counts as partially supported [m]."""
     partial_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.04
     """How long that error must last [s]."""

@@ -17,7 +17,10 @@ import dataclasses
 
 from eventwalk.config import RunConfig
 
-BEYOND_PAPER: tuple[str, ...] = ("events.partial_foothold", "events.toe_touch_settle")
+BEYOND_PAPER: tuple[str, ...] = (
+    "events.partial_foothold",
+    "events.glide_deadband",
+)
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
 paper; each is a ``bool``, ``True`` by default."""
 

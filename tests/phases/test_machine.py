@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from eventwalk.config import GaitConfig, RunConfig
+from eventwalk.paper import paper_config
 from eventwalk.phases.machine import PhaseMachine
 from eventwalk.planning.footsteps import plan_straight
 from eventwalk.planning.pattern import PatternGenerator
@@ -16,8 +17,11 @@ from eventwalk.planning.three_mass import ThreeMassParams
 DT = 0.001
 
 
-def make(mode: str, n_steps: int = 3) -> PhaseMachine:
+def make(mode: str, n_steps: int = 3, paper: bool = True) -> PhaseMachine:
+    """A machine with the paper's controller (``paper=False``: the switches beyond it on)."""
     cfg = RunConfig(mode=mode, gait=dataclasses.replace(GaitConfig(), n_steps=n_steps))
+    if paper:
+        cfg = paper_config(cfg)
     left0, right0 = np.array([0.0, 0.095, 0.0]), np.array([0.0, -0.095, 0.0])
     steps = plan_straight(cfg.gait, left0, right0)
     masses = ThreeMassParams(m_body=51.0, m_foot=4.6, foot_height=0.26)
@@ -114,6 +118,20 @@ def test_late_contact_glides_and_shortens_the_dsp() -> None:
     # the next step keeps its planned start: t_min did not bind
     nxt = next(s for s in m.pattern.timeline.segments if s.kind == "SSP" and s.step == 2)
     assert nxt.t0 == pytest.approx(t1 + t_d, abs=2 * DT)
+
+
+def test_a_glide_that_found_the_ground_within_the_deadband_keeps_the_full_dsp() -> None:
+    # eq. (D3): the scripted feedback reports no descent (0 < h_0 = 1 cm): w = 0, so the DSP
+    # after a 0.1 s glide keeps t_d and the next step starts 0.1 s later than planned
+    m = make("impact+glide", paper=False)
+    t0, t1 = ssp_window(m, 1)
+    t_d = m.cfg.gait.t_dsp
+    late = 0.1
+    run(m, 1, t1 + late, t1 + late + 0.05)
+    dsp = next(s for s in m.pattern.timeline.segments if s.kind == "DSP" and s.step == 2)
+    assert dsp.duration == pytest.approx(t_d, abs=2 * DT)
+    nxt = next(s for s in m.pattern.timeline.segments if s.kind == "SSP" and s.step == 2)
+    assert nxt.t0 == pytest.approx(t1 + late + t_d, abs=2 * DT)
 
 
 def test_very_late_contact_shifts_the_next_step_and_replans_its_foothold() -> None:

@@ -111,13 +111,11 @@ class PhaseFeedback(NamedTuple):
             (the glide's descent) [m].
         support: the partial footholds found this cycle (foot, supported part of its sole;
             :mod:`eventwalk.control.foot_support`), usually none.
-        soles: each foot's sole switch forces ``(heel, toe)`` [N].
     """
 
     feet_measured: dict[Side, Vec3]
     swing_offset: dict[Side, float]
     support: tuple[tuple[Side, FootSupport], ...] = ()
-    soles: dict[Side, tuple[float, float]] | None = None
 
 
 NO_FEEDBACK = PhaseFeedback({}, {s: 0.0 for s in SIDES})

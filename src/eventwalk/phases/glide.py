@@ -16,7 +16,10 @@ seeking a firm contact:
   (:mod:`~eventwalk.planning.orbital_energy`), in x and, equally, in y. The rule moves the
   foot with the CoG, at the CoG's speed, from the first cycle; ``EventConfig.
   glide_blend_time`` > 0 blends it in from the planned foothold instead, so the foot, at
-  rest at the end of its swing, gets no velocity step (off by default).
+  rest at the end of its swing, gets no velocity step (off by default). Beyond the paper,
+  ``EventConfig.glide_deadband`` weights it by the foot's descent so far
+  (:mod:`~eventwalk.planning.deadband`, eqs. D1-D2): a centimetre of height error moves
+  no foothold.
 
 On contact: the foot's position (with the force control's lowering) becomes the foothold
 and every later foothold is planned at its height; the DSP is shortened (eq. 3, the later
@@ -32,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from eventwalk.phases.base import Command, Phase, PhaseContext
+from eventwalk.planning.deadband import deadband_weight
 from eventwalk.planning.event_timing import dsp_zmp, glide_zmp, shortened_dsp
 from eventwalk.planning.orbital_energy import (
     GlideReference,
@@ -143,6 +147,8 @@ class Glide(Phase):
         st.zmp = np.asarray(terms.refs.zmp[0], dtype=np.float64)
         # eqs. (7)-(9): the swing foothold that keeps the orbital energy (x; y as well when
         # EventConfig.glide_lateral)
+        # the descent so far (the feedback's offset is this glide's once it has run a cycle)
+        descent = -ctx.feedback.swing_offset[st.swing] if st.glide_s > dt else 0.0
         for i in (0, 1) if cfg.events.glide_lateral else (0,):
             out = glide_foothold(
                 st.refs[i],
@@ -156,6 +162,9 @@ class Glide(Phase):
                 # blended in from the planned foothold (no velocity step at the start)
                 dev = out[0] - float(st.foot_planned[i])
                 w, _ = blend_weight(st.glide_s, cfg.events.glide_blend_time)
+                if cfg.events.glide_deadband:  # beyond the paper: eqs. (D1, D2)
+                    w *= deadband_weight(descent, cfg.events.deadband_height,
+                                         cfg.events.deadband_ramp)
                 st.foot[i] = float(st.foot_planned[i]) + w * dev
         st.foot[2] = float(sample.foot(st.swing)[0][2])  # held vertically
         # the load shifts towards the swing foot as in a DSP: the force control lowers it
@@ -177,6 +186,17 @@ class Glide(Phase):
             force_right=True,
             swing=st.swing,
             lower_swing=True,
+        )
+
+    @staticmethod
+    def _deadband(ctx: PhaseContext) -> float:
+        """Eq. (D1)'s weight at contact, from the descent the force control made."""
+        st_side = ctx.current.swing if ctx.current is not None else None
+        if st_side is None:
+            return 1.0
+        ev = ctx.cfg.events
+        return deadband_weight(
+            -ctx.feedback.swing_offset[st_side], ev.deadband_height, ev.deadband_ramp
         )
 
     # ---------------------------------------------------------------- contact
@@ -215,6 +235,8 @@ class Glide(Phase):
         # eq. (3): the shortened DSP; eq. (5): its ZMP from where it is to the new foot
         t_d = cfg.gait.t_dsp
         t_star = shortened_dsp(t_d, t_g, cfg.events.t_min)
+        if cfg.events.glide_deadband:  # beyond the paper, eq. (D3): a small drop, a full DSP
+            t_star = t_d - self._deadband(ctx) * (t_d - t_star)
         probe = t + 0.5 * dt
         dsp = tl.segment_at(probe)
         if dsp.kind == "DSP" and t_d - t_star > 0.0:
@@ -226,7 +248,8 @@ class Glide(Phase):
         ctx.replan_from_last()
         # eq. (10): after a long glide, footstep n+1 too
         nxt = st.step + 1
-        if t_g > cfg.events.replan_glide_time and nxt < len(pattern.footsteps):
+        replan = t_g > cfg.events.replan_glide_time and nxt < len(pattern.footsteps)
+        if replan and (not cfg.events.glide_deadband or self._deadband(ctx) > 0.0):
             t_next = tl.step_end(nxt)
             plan = pattern.plan
             if plan is not None:

@@ -64,11 +64,6 @@ COM_CORRECTION_GAIN = 0.5
 _KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in SIDES}
 
 
-def _pair(sole: FloatArray) -> tuple[float, float]:
-    heel, toe = sole.tolist()
-    return float(heel), float(toe)
-
-
 class SwingLowering(NamedTuple):
     """The glide's force-controlled descent of the swing foot this cycle."""
 
@@ -198,7 +193,7 @@ class WalkingController:
         self._q_last = sol.q
         self.joint_limit |= sol.limited
         self.limited_joints.update(sol.limited_joints)
-        self._feedback = self._phase_feedback(est, lowering, support, s)
+        self._feedback = self._phase_feedback(est, lowering, support)
         self.telemetry = self._telemetry(cmd, contact, est, offsets, com, sol.limited)
         return CommandRecord(sol.q, qd)
 
@@ -275,14 +270,11 @@ class WalkingController:
         if self.foot_support is None:
             return ()
         refs = self._cop_refs(t, cmd)
-        loading = self.pattern.timeline.segment_at(t).stance  # a DSP: the foot taking load
         out = []
         for i, side in enumerate(SIDES):
-            standing = (
-                (cmd.phase == PhaseName.SSP or (cmd.phase == PhaseName.DSP and loading is side))
-                and cmd.force_controlled(side) and cmd.swing is not side
-                and (lowering is None or lowering.side is not side)
-            )  # not in the impact or glide phases, whose CoPs are in transition
+            # the stance foot of an SSP (the DSP's, impact's and glide's CoPs are in
+            # transition: a lag there is no edge)
+            standing = cmd.phase == PhaseName.SSP and cmd.swing is side.other
             cop = est.cop_left if side is Side.LEFT else est.cop_right
             fz = est.fz_left if side is Side.LEFT else est.fz_right
             found = self.foot_support.update(
@@ -425,7 +417,6 @@ class WalkingController:
     def _phase_feedback(
         self, est: Estimate, lowering: SwingLowering | None,
         support: tuple[tuple[Side, FootSupport], ...] = (),
-        sensors: SensorRecord | None = None,
     ) -> PhaseFeedback:
         """Where the feet are (ground points by the kinematics from the supporting foot) and
         the latest lowering of each foot, for the phases of the next cycle."""
@@ -438,9 +429,6 @@ class WalkingController:
             {Side.LEFT: (al[0], al[1], al[2] - ah), Side.RIGHT: (ar[0], ar[1], ar[2] - ah)},
             offset,
             support,
-            None if sensors is None else {
-                Side.LEFT: _pair(sensors.sole_left), Side.RIGHT: _pair(sensors.sole_right)
-            },
         )
 
     def _telemetry(
