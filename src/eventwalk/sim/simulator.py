@@ -174,6 +174,7 @@ class Simulator:
 
         # state layout (compile_scene checked the joint order)
         self._qadr = np.array([m.joint(n).qposadr[0] for n in JOINT_NAMES])
+        self._dofadr = np.array([m.joint(n).dofadr[0] for n in JOINT_NAMES])
         self._actadr = np.array([m.actuator(n).actadr[0] for n in JOINT_NAMES])
         self._filtered = self._actadr >= 0
         self._ctrl_lo = m.actuator_ctrlrange[:N_JOINTS, 0].copy()
@@ -187,8 +188,8 @@ class Simulator:
         for g in range(m.ngeom):
             if m.geom_bodyid[g] != 0 and m.geom_contype[g] != 0 and g not in soles:
                 fall[g] = True
-        self._fall_geom = fall
-        self.sole_geoms = frozenset(soles)
+        self._fall_list: list[bool] = fall.tolist()
+        """Per geom: its contact with the world means a fall."""
 
         self._flags = int(m.opt.disableflags)
         self._flags_nosensor = self._flags | int(mujoco.mjtDisableBit.mjDSBL_SENSOR)
@@ -213,7 +214,6 @@ class Simulator:
         self._d_qvel = d.qvel
         self._d_xmat = d.xmat
         self._d_warning_number = d.warning.number
-        self._fall_list: list[bool] = fall.tolist()
         self.reset_standing()
 
     @staticmethod
@@ -424,3 +424,9 @@ class Simulator:
             mat_to_rpy(xmat[lf]),
             mat_to_rpy(xmat[rf]),
         )
+
+    def joint_torques(self) -> FloatArray:
+        """The actuators' torque on each joint in the last physics step [N m], JOINT_NAMES
+        order: position loop plus damping loop, after the torque limits (``qfrc_actuator``).
+        For logging only; a copy."""
+        return self.data.qfrc_actuator[self._dofadr]
