@@ -101,8 +101,8 @@ def build_parser() -> argparse.ArgumentParser:
                        help="results store (default <out>/sweeps.sqlite)")
     sweep.add_argument("--json", type=Path, help="write the sweep result here")
     sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
-    _add_paper_flag(sweep)
     add_config_argument(sweep)
+    _add_paper_flag(sweep)
     _add_bench_parser(sub)
 
     rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
@@ -182,7 +182,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
         raise UsageError(str(e)) from None
     plant = None
     if terrain.course is not None:
-        cfg, plant, args.seed = _course_walk(args, terrain)
+        cfg, plant, args.seed = _course_walk(args, terrain, cfg)
     elif args.paper:
         from eventwalk.paper import paper_config
 
@@ -463,20 +463,23 @@ def _add_bench_parser(sub: Any) -> None:
                    help="write course SEED of FAMILY as a terrain file and exit")
 
 
-def _course_walk(args: argparse.Namespace, terrain: Any) -> tuple[RunConfig, Any, int]:
-    """``walk --terrain COURSE.toml``: the gait, plant and noise seed of its [course]."""
+def _course_walk(
+    args: argparse.Namespace, terrain: Any, cfg: RunConfig
+) -> tuple[RunConfig, Any, int]:
+    """``walk --terrain COURSE.toml``: ``cfg`` (``--mode``, ``--config``) with the gait, the
+    plant and the noise seed of the file's [course] table."""
     from eventwalk.experiments.bench import course_setup
 
-    defaults = {"steps": GaitConfig.n_steps, "step_length": GaitConfig.step_length,
-                "step_time": GaitConfig.step_time, "seed": 0}
-    for name, default in defaults.items():
-        if getattr(args, name) not in (None, default):
+    given = {"steps": args.steps, "step_length": args.step_length,
+             "step_time": args.step_time, "seed": args.seed or None}
+    for name, value in given.items():
+        if value is not None:
             raise UsageError(
                 f"--{name.replace('_', '-')} does not apply to {args.terrain}: its [course] "
                 "table sets the gait and the noise seed"
             )
     try:
-        return course_setup(terrain, args.mode, args.paper)
+        return course_setup(terrain, cfg.mode, args.paper, base=cfg)
     except ConfigError as e:
         raise UsageError(f"{args.terrain}: {e}") from None
 
@@ -591,10 +594,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return cmd_sweep(args)
         if args.command == "reproduce":
             return cmd_reproduce(args)
-        if args.command == "bench":
-            return cmd_bench(args)
         if args.command == "config":
             return cmd_config(args)
+        if args.command == "bench":
+            return cmd_bench(args)
         raise UsageError(f"unknown command {args.command}")
     except (UsageError, ConfigError) as e:  # ConfigError: a --config file, named in it
         print(f"eventwalk: error: {e}", file=sys.stderr)

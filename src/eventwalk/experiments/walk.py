@@ -163,10 +163,10 @@ def run_walk(
 ) -> tuple[WalkResult, WalkLog | None]:
     """Simulate one walk. Returns the result and (with ``keep_log``) the per-cycle log.
 
-    ``plant`` is the simulated robot's parameter set when it differs from the one the
-    controller is built with (``cfg.robot``), e.g. a mass the controller is not told.
     ``viewer`` and each of ``observers`` are called with the simulator after every control
     cycle (a live view, a 3-D recording); the video file is closed however the walk ends.
+    ``plant`` is the simulated robot's parameter set when it differs from the one the
+    controller is built with (``cfg.robot``), e.g. a mass the controller is not told.
     """
     cfg.validate()
     if plant is not None:
