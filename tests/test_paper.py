@@ -28,3 +28,22 @@ def test_paper_config_turns_switches_off() -> None:
     assert off.replace(events=cfg.events) == cfg
     with pytest.raises(TypeError, match="events.energy_k is not a boolean switch"):
         paper_config(cfg, ("events.energy_k",))
+
+
+def test_the_switches_of_issue_9_are_listed() -> None:
+    assert set(BEYOND_PAPER) == {"events.partial_foothold", "events.glide_deadband"}
+    assert paper_config(RunConfig()) != RunConfig()
+
+
+def test_reproduces_walk_commands_name_the_papers_controller() -> None:
+    # reproduce() runs paper_config(base); the walk command it prints for a figure says so
+    from pathlib import Path
+
+    from eventwalk.experiments.reproduce import _walk_command
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG, RunSpec
+
+    spec = RunSpec("platform", "impact+glide", 0.05)
+    paper = _walk_command(spec, paper_config(PLATFORM_CONFIG), Path("p.png"))
+    assert paper is not None and " --paper " in paper
+    ours = _walk_command(spec, PLATFORM_CONFIG, Path("p.png"))
+    assert ours is not None and "--paper" not in ours

@@ -437,7 +437,7 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 def _add_paper_flag(p: argparse.ArgumentParser) -> None:
     p.add_argument("--paper", action="store_true",
                    help="the paper's controller: every response beyond it off "
-                   "(eventwalk.paper.BEYOND_PAPER; empty today)")
+                   "(eventwalk.paper.BEYOND_PAPER)")
 
 
 def _add_bench_parser(sub: Any) -> None:
