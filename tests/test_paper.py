@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from eventwalk.config import RunConfig
-from eventwalk.paper import BEYOND_PAPER, paper_config
+from eventwalk.paper import BEYOND_PAPER, EXPERIMENTAL, paper_config
 
 
 def test_every_listed_switch_is_a_boolean_on_by_default() -> None:
     cfg = RunConfig()
     for dotted in BEYOND_PAPER:
         section, name = dotted.split(".")
-        assert getattr(getattr(cfg, section), name) is True
+        assert getattr(getattr(cfg, section), name) is (dotted not in EXPERIMENTAL)
     off = paper_config(cfg)
     for dotted in BEYOND_PAPER:
         section, name = dotted.split(".")
@@ -32,7 +34,11 @@ def test_paper_config_turns_switches_off() -> None:
 
 def test_the_switches_of_issue_9_are_listed() -> None:
     assert set(BEYOND_PAPER) == {"events.partial_foothold", "events.glide_deadband"}
+    assert set(EXPERIMENTAL) <= set(BEYOND_PAPER)
     assert paper_config(RunConfig()) != RunConfig()
+    # an experimental switch turned on in a config file is off again with --paper
+    on = RunConfig().replace(events=dataclasses.replace(RunConfig().events, partial_foothold=True))
+    assert paper_config(on).events.partial_foothold is False
 
 
 def test_reproduces_walk_commands_name_the_papers_controller() -> None:

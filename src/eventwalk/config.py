@@ -239,11 +239,12 @@ class EventConfig:
     stop_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.05
     """Duration of the impact phase's stop trajectory of the swing foot [s] (at most the
     rest of the SSP)."""
-    partial_foothold: bool = True
+    partial_foothold: bool = False
     """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): keep the ZMP on the part of a
     standing foot's sole that carries load when its CoP cannot reach the reference (a heel
     or toe on an edge; control/foot_support.py, phases/partial_foothold.py). Event-based
-    modes only."""
+    modes only. Off by default (``eventwalk.paper.EXPERIMENTAL``): measured, it breaks the
+    paper's platform protocol at 6 cm and the obstacle scenario at 5.5-7 cm (docs/results.md)."""
     glide_deadband: bool = True
     """Beyond the paper: the glide's foothold rule (eq. 8) is weighted by how far the swing
     foot has been lowered, zero within ``deadband_height`` (planning/deadband.py)."""

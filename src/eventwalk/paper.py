@@ -24,7 +24,11 @@ BEYOND_PAPER: tuple[str, ...] = (
     "events.glide_deadband",
 )
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
-paper; each is a ``bool``, ``True`` by default."""
+paper; each is a ``bool``, ``True`` by default unless it is in :data:`EXPERIMENTAL`."""
+
+EXPERIMENTAL: tuple[str, ...] = ("events.partial_foothold",)
+"""Switches of :data:`BEYOND_PAPER` that are off by default: measured worse than the paper
+somewhere (docs/results.md); ``--paper`` still turns them off if a config file set them."""
 
 
 def paper_config(cfg: RunConfig, switches: tuple[str, ...] | None = None) -> RunConfig:

@@ -21,8 +21,10 @@ DT = 0.001
 
 def make(mode: str, n_steps: int, paper: bool) -> PhaseMachine:
     cfg = RunConfig(mode=mode, gait=dataclasses.replace(GaitConfig(), n_steps=n_steps))
-    if paper:
-        cfg = paper_config(cfg)
+    # the switch is experimental (off by default): on here unless the paper's controller
+    cfg = paper_config(cfg) if paper else cfg.replace(
+        events=dataclasses.replace(cfg.events, partial_foothold=True)
+    )
     left0, right0 = np.array([0.0, 0.095, 0.0]), np.array([0.0, -0.095, 0.0])
     masses = ThreeMassParams(m_body=51.0, m_foot=4.6, foot_height=0.26)
     pattern = PatternGenerator(cfg.gait, cfg.collocation, masses,
