@@ -296,9 +296,10 @@ def _walk_command(
     if cli != wanted and not paper:
         return None
     return (
-        f"eventwalk walk --mode {spec.mode} --terrain {spec.scenario}{' --paper' * paper} "
+        f"eventwalk walk --mode {spec.mode} --terrain {spec.scenario} "
         f"--height {spec.height_m:g} --steps {g.n_steps} --step-length {g.step_length:g} "
-        f"--step-time {g.step_time:g} --seed {spec.seed} {flag} {shlex.quote(str(path))}"
+        f"--step-time {g.step_time:g} --seed {spec.seed}{' --paper' * paper} {flag} "
+        f"{shlex.quote(str(path))}"
     )
 
 
