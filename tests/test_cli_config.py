@@ -14,6 +14,7 @@ from eventwalk import cli
 from eventwalk.config import RunConfig
 from eventwalk.config_file import dump_config, load_config
 from eventwalk.experiments import reproduce as rep
+from eventwalk.experiments import scenarios
 
 
 def run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:
@@ -171,7 +172,7 @@ def test_sweep_and_reproduce_walk_the_files_config(
         return lambda mode, height: {"fell": True, "joint_limit": False,
                                      "failure_joint": None, "max_abs_pitch_deg": 1.0}
 
-    monkeypatch.setattr(rep, "platform_run_fn", run_fn_factory)
+    monkeypatch.setattr(scenarios, "platform_run_fn", run_fn_factory)
     argv = ["sweep", "--mode", "normal", "--stop", "0", "--workers", "1",
             "--out", str(tmp_path / "o"), "--config", str(p)]
     code, _, err = run_cli(argv, capsys)
@@ -182,7 +183,8 @@ def test_sweep_and_reproduce_walk_the_files_config(
 
     def fake_reproduce(s: rep.ReproduceSettings, progress: Any) -> Any:
         settings.append(s)
-        return SimpleNamespace(sweeps={}, errors={}, report=s.out / "report.md", wall_time_s=0.0)
+        return SimpleNamespace(sweeps={}, errors={}, walk_errors={}, report=s.out / "report.md",
+                               wall_time_s=0.0)
 
     monkeypatch.setattr(rep, "reproduce", fake_reproduce)
     code, out, err = run_cli(["reproduce", "--out", str(tmp_path / "r"), "--workers", "1",

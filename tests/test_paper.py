@@ -45,7 +45,7 @@ def test_reproduces_walk_commands_name_the_papers_controller() -> None:
     # reproduce() runs paper_config(base); the walk command it prints for a figure says so
     from pathlib import Path
 
-    from eventwalk.experiments.reproduce import _walk_command
+    from eventwalk.experiments.report_sections import walk_command as _walk_command
     from eventwalk.experiments.scenarios import PLATFORM_CONFIG, RunSpec
 
     spec = RunSpec("platform", "impact+glide", 0.05)

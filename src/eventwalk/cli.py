@@ -1,10 +1,10 @@
 """The ``eventwalk`` command line.
 
-Bad input never gives a traceback: every problem is one line naming the flag (or the
-config field, or the terrain file entry) and its allowed range, exit status 2. A diverging
-simulation stops with a one-line message and exit status 3. ``sweep``: a run that raises
-gives a one-line message and exit status 1, Ctrl-C exit status 130; the finished runs stay
-in the store either way.
+Exit status: 0 done; 2 bad input (a flag, a config field, a terrain file, a path, a results
+store: one line naming it and its allowed range, never a traceback); 3 the simulation
+diverged or a sweep failed (one line); 130 Ctrl-C (SIGINT), 143 SIGTERM. Every path is
+checked before any work (:mod:`eventwalk.paths`); an interrupted or failed sweep keeps its
+finished runs in the store.
 """
 
 from __future__ import annotations
@@ -12,11 +12,21 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import json
+import math
+import os
+import signal
 import sys
-from collections.abc import Sequence
+import threading
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NoReturn
 
+from eventwalk.cli_paths import (
+    check_model_paths,
+    check_reproduce_paths,
+    check_sweep_paths,
+    check_walk_paths,
+)
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
 from eventwalk.config_command import add_config_command, cmd_config
 from eventwalk.config_file import add_config_argument, config_of_args
@@ -29,13 +39,43 @@ FLAG_OF_FIELD = {
 }
 
 
+EXIT_OK = 0
+EXIT_BAD_INPUT = 2
+EXIT_FAILED = 3
+"""The simulation diverged, a run raised or a sweep failed."""
+EXIT_SIGINT = 130
+EXIT_SIGTERM = 143
+MAX_SEED = 2**63
+
+
+
 class UsageError(Exception):
-    """A one-line user error."""
+    """A one-line user error (exit status 2; so is a :class:`ConfigError`, a bad path
+    among them)."""
+
+
+class RunFailed(Exception):
+    """A one-line failure of the work itself (exit status 3)."""
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, handled like Ctrl-C (the same cleanup), exit status 143."""
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise Terminated
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
         raise UsageError(message)
+
+
+def _path_arg(text: str) -> Path:
+    """A path flag's value (not empty: ``Path('')`` would be the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("empty path")
+    return Path(text)
 
 
 def _add_walk_flags(p: argparse.ArgumentParser) -> None:
@@ -52,7 +92,7 @@ def _add_walk_flags(p: argparse.ArgumentParser) -> None:
                    help=f"[m], -0.3..0.6 (default {GaitConfig.step_length:g})")
     p.add_argument("--step-time", type=float, default=None,
                    help=f"DSP + SSP [s], 0.3..3 (default {GaitConfig.step_time:g})")
-    p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+    p.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, 0..2**63-1")
     add_config_argument(p)
 
 
@@ -64,7 +104,7 @@ def _add_view_flags(p: argparse.ArgumentParser) -> None:
         "printed URL) or auto (native where there is a display; the default of a bare "
         "--view); the view stays open after the walk until closed",
     )  # fmt: skip
-    p.add_argument("--rerun", type=Path, default=None, metavar="PATH.rrd",
+    p.add_argument("--rerun", type=_path_arg, default=None, metavar="PATH.rrd",
                    help="write a Rerun recording (3-D robot and the log's series) here; "
                    "needs pip install 'eventwalk[rerun]'")
     p.add_argument("--rerun-spawn", action="store_true",
@@ -77,15 +117,15 @@ def build_parser() -> argparse.ArgumentParser:
 
     walk = sub.add_parser("walk", help="simulate one walk")
     _add_walk_flags(walk)
-    walk.add_argument("--json", type=Path, help="write the result object here")
-    walk.add_argument("--log", type=Path, help="write the per-cycle time series (CSV) here")
-    walk.add_argument("--plot", type=Path, help="write a PNG of the walk here")
-    walk.add_argument("--video", type=Path, help="write an MP4 (off-screen rendering) here")
+    walk.add_argument("--json", type=_path_arg, help="write the result object here")
+    walk.add_argument("--log", type=_path_arg, help="write the per-cycle time series (CSV) here")
+    walk.add_argument("--plot", type=_path_arg, help="write a PNG of the walk here")
+    walk.add_argument("--video", type=_path_arg, help="write an MP4 (off-screen rendering) here")
     _add_view_flags(walk)
     _add_paper_flag(walk)
 
     model = sub.add_parser("model", help="write the generated MuJoCo model (MJCF)")
-    model.add_argument("--out", type=Path, required=True, help="the MJCF file to write")
+    model.add_argument("--out", type=_path_arg, required=True, help="the MJCF file to write")
     add_config_argument(model)  # its [robot] tables
 
     sweep = sub.add_parser("sweep", help="the platform-height sweep of a mode (Table 1)")
@@ -95,22 +135,21 @@ def build_parser() -> argparse.ArgumentParser:
                        help="height step [m], 0.0001..0.3")
     sweep.add_argument("--stop", type=float, default=0.15, help="last height [m], start..0.3")
     _add_pool_flags(sweep)
-    sweep.add_argument("--out", type=Path, default=Path("out"),
+    sweep.add_argument("--out", type=_path_arg, default=Path("out"),
                        help="output folder (default out/)")
-    sweep.add_argument("--db", type=Path, default=None,
+    sweep.add_argument("--db", type=_path_arg, default=None,
                        help="results store (default <out>/sweeps.sqlite)")
-    sweep.add_argument("--json", type=Path, help="write the sweep result here")
-    sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, >= 0")
+    sweep.add_argument("--json", type=_path_arg, help="write the sweep result here")
+    sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, 0..2**63-1")
     add_config_argument(sweep)
     _add_paper_flag(sweep)
     _add_bench_parser(sub)
 
     rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
-    rep.add_argument("--out", type=Path, required=True, help="output folder (report.md)")
+    rep.add_argument("--out", type=_path_arg, required=True, help="output folder (report.md)")
     rep.add_argument("--quick", action="store_true",
                      help="0.5 cm increments up to 10 cm (a few minutes)")
-    rep.add_argument("--workers", type=int, default=None,
-                     help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
+    _add_pool_flags(rep)
     add_config_argument(rep)
     add_config_command(sub)
     return parser
@@ -123,23 +162,35 @@ SWEEP_MIN_INCREMENT = 0.0001
 
 def _add_pool_flags(p: argparse.ArgumentParser) -> None:
     p.add_argument("--workers", type=int, default=None,
-                   help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPU count)")
+                   help=f"parallel runs, 1..{MAX_WORKERS} (default: the CPUs of this machine, "
+                        "or of the Ray cluster)")
     p.add_argument("--executor", default="local", help="local (process pool) or ray")
     p.add_argument("--address", default=None, help="ray cluster address (--executor ray)")
 
 
-def _workers(args: argparse.Namespace) -> int:
-    import os
+def _pool(args: argparse.Namespace) -> tuple[str, int | None]:
+    """The executor name and worker count the pool flags ask for (``None``: the Ray
+    cluster's CPUs, known once it is reached)."""
+    from eventwalk.experiments.executors import EXECUTORS
 
-    n = args.workers if args.workers is not None else (os.cpu_count() or 1)
-    if not 1 <= n <= MAX_WORKERS:
-        raise UsageError(f"--workers {n} is out of range [1, {MAX_WORKERS}]")
-    return int(n)
+    if args.executor not in EXECUTORS:
+        raise UsageError(f"--executor {args.executor!r} is not one of {', '.join(EXECUTORS)}")
+    if args.address is not None and args.executor != "ray":
+        raise UsageError("--address applies to --executor ray only")
+    if args.workers is None:
+        return args.executor, (None if args.executor == "ray" else (os.cpu_count() or 1))
+    if not 1 <= args.workers <= MAX_WORKERS:
+        raise UsageError(f"--workers {args.workers} is out of range [1, {MAX_WORKERS}]")
+    return args.executor, int(args.workers)
+
+
+def _check_seed(value: int) -> int:
+    if not 0 <= value < MAX_SEED:
+        raise UsageError(f"--seed {value} is out of range [0, 2**63)")
+    return value
 
 
 def _check_height_flag(flag: str, value: float, lo: float, hi: float) -> None:
-    import math
-
     if not (math.isfinite(value) and lo <= value <= hi):
         raise UsageError(f"{flag} {value!r} is out of range [{lo:g}, {hi:g}] (metres)")
 
@@ -149,8 +200,7 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     flags given on the command line over it (validated)."""
     if args.mode is not None and args.mode not in MODES:
         raise UsageError(f"--mode {args.mode!r} is not one of {', '.join(MODES)}")
-    if args.seed < 0:
-        raise UsageError(f"--seed {args.seed} is out of range [0, 2**63)")
+    _check_seed(args.seed)
     base = config_of_args(args, RunConfig())  # a bad file: ConfigError naming it
     flags = {"n_steps": args.steps, "step_length": args.step_length,
              "step_time": args.step_time}
@@ -167,28 +217,47 @@ def config_from_args(args: argparse.Namespace) -> RunConfig:
     return cfg
 
 
-def _check_writable(flag: str, path: Path | None) -> None:
-    if path is not None and not path.parent.exists():
-        raise UsageError(f"{flag} {path}: folder {path.parent} does not exist")
+def _open_store(flag: str, db: Path, warn: Callable[[str], None]) -> Any:
+    from eventwalk.experiments.store import RunStore, StoreError
+
+    try:
+        return RunStore(db, on_warning=warn)
+    except StoreError as e:
+        raise UsageError(f"{flag} {e}") from None
+
+
+# -- commands ------------------------------------------------------------------------------
+
+
+def fit_max_time(cfg: RunConfig) -> RunConfig:
+    """``cfg`` with ``sim.max_time`` raised to cover the planned walk (the CLI's walks
+    are never cut short; the library refuses a walk longer than ``sim.max_time``)."""
+    from eventwalk.walking.controller import WalkingController
+
+    need = WalkingController(cfg).done_time
+    if need <= cfg.sim.max_time:
+        return cfg
+    sim = dataclasses.replace(cfg.sim, max_time=float(math.ceil(need + 1.0)))
+    return cfg.replace(sim=sim).validate()
 
 
 def cmd_walk(args: argparse.Namespace) -> int:
     from eventwalk.sim.terrain import TerrainError, parse_terrain
 
     cfg = config_from_args(args)
+    check_walk_paths(args)
     try:
         terrain = parse_terrain(args.terrain, args.height)
+        plant = None
+        if terrain.course is not None:  # a benchmark course: its gait and nuisances
+            cfg, plant, args.seed = _course_walk(args, terrain, cfg)
+        elif args.paper:
+            from eventwalk.paper import paper_config
+
+            cfg = paper_config(cfg)
+        cfg = fit_max_time(cfg)
     except (TerrainError, ConfigError) as e:
         raise UsageError(str(e)) from None
-    plant = None
-    if terrain.course is not None:
-        cfg, plant, args.seed = _course_walk(args, terrain, cfg)
-    elif args.paper:
-        from eventwalk.paper import paper_config
-
-        cfg = paper_config(cfg)
-    for flag in ("json", "log", "plot", "video"):
-        _check_writable(f"--{flag}", getattr(args, flag))
 
     from eventwalk.experiments.walk import run_walk
 
@@ -212,6 +281,14 @@ def cmd_walk(args: argparse.Namespace) -> int:
             recording.finish(log, result.events)
     except RenderUnavailable as e:
         raise UsageError(f"--video: {e}") from None
+    except ConfigError as e:
+        raise UsageError(str(e)) from None
+    except (KeyboardInterrupt, MemoryError):
+        raise
+    except Exception as e:  # the simulation or the controller broke down
+        from eventwalk.experiments.scenarios import one_line
+
+        raise RunFailed(f"the walk failed: {one_line(e)}") from None
     finally:
         if recording is not None:
             recording.close()
@@ -241,8 +318,9 @@ def cmd_walk(args: argparse.Namespace) -> int:
         viewer.hold()
         viewer.close()
     if result.failure is not None and result.failure.startswith("diverged"):
-        return 3
-    return 0
+        print(f"eventwalk: error: the simulation {result.failure}", file=sys.stderr)
+        return EXIT_FAILED
+    return EXIT_OK
 
 
 def open_view(mode: str | None) -> Any:
@@ -264,10 +342,7 @@ def open_rerun(path: Path | None, spawn: bool, cfg: RunConfig, terrain: Any) -> 
     (:class:`~eventwalk.experiments.rerun_recording.RerunRecorder`), or None."""
     if path is None and not spawn:
         return None
-    flag = "--rerun" if path is not None else "--rerun-spawn"
-    if path is not None and path.suffix != ".rrd":
-        raise UsageError(f"--rerun {path}: expected a .rrd file name")
-    _check_writable("--rerun", path)
+    flag = "--rerun" if path is not None else "--rerun-spawn"  # the path: check_walk_paths
     from eventwalk.experiments.rerun_recording import (
         RerunRecorder,
         RerunUnavailable,
@@ -293,7 +368,7 @@ def cmd_model(args: argparse.Namespace) -> int:
     from eventwalk.robot.model import compile_model, describe
     from eventwalk.sim.scene import build_scene
 
-    _check_writable("--out", args.out)
+    check_model_paths(args)
     cfg = config_of_args(args, RunConfig())
     params = cfg.robot
     # the robot on the ground plane, as a viewer loads it, standing
@@ -304,7 +379,7 @@ def cmd_model(args: argparse.Namespace) -> int:
           f"{len(info['joints'])} joints:")
     for j in info["joints"]:
         print(f"  {j['name']:<18} [{j['range_deg'][0]:7.1f}, {j['range_deg'][1]:7.1f}] deg")
-    return 0
+    return EXIT_OK
 
 
 def with_stand_keyframe(xml: str, cfg: RunConfig | None = None) -> str:
@@ -335,8 +410,6 @@ def with_stand_keyframe(xml: str, cfg: RunConfig | None = None) -> str:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
-    from eventwalk.experiments.executors import EXECUTORS
-
     modes = list(MODES) if args.mode == "all" else [args.mode]
     if args.mode != "all" and args.mode not in MODES:
         raise UsageError(f"--mode {args.mode!r} is not one of {', '.join(MODES)}, all")
@@ -345,44 +418,41 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     _check_height_flag("--stop", args.stop, 0.0, SWEEP_MAX_HEIGHT)
     if args.stop < args.start:
         raise UsageError(f"--stop {args.stop!r} is below --start {args.start!r}")
-    workers = _workers(args)
-    if args.executor not in EXECUTORS:
-        raise UsageError(f"--executor {args.executor!r} is not one of {', '.join(EXECUTORS)}")
-    if args.address is not None and args.executor != "ray":
-        raise UsageError("--address applies to --executor ray only")
-    if args.seed < 0:
-        raise UsageError(f"--seed {args.seed} is out of range [0, 2**63)")
+    executor_name, workers = _pool(args)
+    _check_seed(args.seed)
     db = args.db if args.db is not None else args.out / "sweeps.sqlite"
-    if db.is_dir():
-        raise UsageError(f"--db {db} is a folder, expected a file")
-    _check_writable("--json", args.json)
+    check_sweep_paths(args, db)
 
     from eventwalk.experiments.executors import make_executor
-    from eventwalk.experiments.reproduce import SweepProgressPrinter, sweep_modes, sweep_summary
-    from eventwalk.experiments.scenarios import PLATFORM_CONFIG
-    from eventwalk.experiments.store import RunStore
+    from eventwalk.experiments.progress import SweepProgressPrinter, sweep_summary
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG, platform_jobs
+    from eventwalk.experiments.sweep import sweep_modes
     from eventwalk.paper import paper_config
 
     base = config_of_args(args, PLATFORM_CONFIG)
     if args.paper:
         base = paper_config(base)
-
-    try:
-        executor = make_executor(args.executor, workers, args.address)
-    except ConfigError as e:
-        raise UsageError(str(e)) from None
+    base = fit_max_time(base)
     progress = SweepProgressPrinter(sys.stderr)
+    store = _open_store("--db", db, progress.warn)
     try:
-        with RunStore(db) as store:
+        executor = make_executor(executor_name, workers, args.address)
+    except ConfigError as e:
+        store.close()
+        raise UsageError(str(e)) from None
+    run_fn, key_fn = platform_jobs(base, args.seed)
+    try:
+        with store:
             results, _ = sweep_modes(
-                modes, args.start, args.increment, args.stop, executor=executor, store=store,
-                base=base, seed=args.seed, progress=progress,
+                modes, args.start, args.increment, args.stop, run_fn=run_fn, key_fn=key_fn,
+                executor=executor, store=store, progress=progress,
             )
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:
         progress.finish()
-        print(f"eventwalk: interrupted; the finished runs are stored in {db} (a rerun "
+        what = "terminated (SIGTERM)" if isinstance(e, Terminated) else "interrupted"
+        print(f"eventwalk: {what}; the finished runs are stored in {db} (a rerun "
               "resumes)", file=sys.stderr)
-        return 130
+        return EXIT_SIGTERM if isinstance(e, Terminated) else EXIT_SIGINT
     except ConfigError as e:
         progress.finish()
         raise UsageError(str(e)) from None
@@ -390,9 +460,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         progress.finish()
         from eventwalk.experiments.scenarios import one_line
 
-        print(f"eventwalk: error: a run failed: {one_line(e)} (finished runs are stored in "
-              f"{db}; a rerun resumes)", file=sys.stderr)
-        return 1
+        raise RunFailed(f"a run failed: {one_line(e)} (finished runs are stored in {db}; a "
+                        "rerun resumes)") from None
     finally:
         executor.close()
     if args.json is not None:
@@ -401,34 +470,52 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         args.json.write_text(json.dumps(out, indent=2) + "\n")
     for m in modes:
         print(sweep_summary(results[m]))
-    return 0
+    return EXIT_OK
 
 
 def cmd_reproduce(args: argparse.Namespace) -> int:
-    workers = _workers(args)
-    if args.out.exists() and not args.out.is_dir():
-        raise UsageError(f"--out {args.out} is a file, expected a folder")
-    from eventwalk.experiments.reproduce import ReproduceSettings, reproduce, stderr_progress
+    executor_name, workers = _pool(args)
+    check_reproduce_paths(args, args.out)
+    from eventwalk.experiments.progress import stderr_progress, sweep_summary
+    from eventwalk.experiments.reproduce import ReproduceSettings, reproduce
     from eventwalk.experiments.scenarios import PLATFORM_CONFIG
+    from eventwalk.experiments.store import StoreError
 
-    base = config_of_args(args, PLATFORM_CONFIG)
     command = "eventwalk reproduce --out " + str(args.out) + (" --quick" if args.quick else "")
-    command += f" --workers {workers}"
+    if workers is not None:
+        command += f" --workers {workers}"
+    if executor_name != "local":
+        command += f" --executor {executor_name}"
+    if args.address is not None:
+        command += f" --address {args.address}"
     if args.config is not None:
         command += f" --config {args.config}"
-    res = reproduce(
-        ReproduceSettings(out=args.out, quick=args.quick, workers=workers, command=command,
-                          base=base),
-        stderr_progress(),
-    )
-    from eventwalk.experiments.reproduce import sweep_summary
-
+    base = fit_max_time(config_of_args(args, PLATFORM_CONFIG))
+    settings = ReproduceSettings(out=args.out, quick=args.quick, workers=workers,
+                                 executor=executor_name, address=args.address, command=command,
+                                 base=base)
+    try:
+        res = reproduce(settings, stderr_progress())
+    except StoreError as e:
+        raise UsageError(f"--out: {e}") from None
+    except ConfigError as e:
+        raise UsageError(str(e)) from None
     for mode in res.sweeps:
         print(sweep_summary(res.sweeps[mode]))
     for mode, err in res.errors.items():
         print(f"{mode}: sweep failed: {err}")
+    for label, err in res.walk_errors.items():
+        print(f"walk {label}: failed: {err}")
     print(f"wrote {res.report} ({res.wall_time_s:.1f} s)")
-    return 0
+    if res.errors or res.walk_errors:
+        n = len(res.errors) + len(res.walk_errors)
+        raise RunFailed(f"{n} of the reproduction's sweeps and figure walks failed (see "
+                        f"{res.report})")
+    return EXIT_OK
+
+
+COMMANDS = {"walk": cmd_walk, "model": cmd_model, "sweep": cmd_sweep,
+            "reproduce": cmd_reproduce, "config": cmd_config}
 
 
 # -- bench ------------------------------------------------------------------------------------
@@ -502,7 +589,8 @@ def _bench_export(args: argparse.Namespace) -> int:
         raise UsageError(f"--export PATH {path} must end in .toml")
     if path.exists():
         raise UsageError(f"--export PATH {path} exists (never overwritten): choose another")
-    _check_writable("--export PATH", path)
+    if not path.parent.is_dir():
+        raise UsageError(f"--export PATH {path}: folder {path.parent} does not exist")
     path.write_text(to_toml(generate(family, seed)))
     print(f"wrote {path}; replay: eventwalk walk --terrain {path} --mode MODE "
           f"(the [course] table sets the gait, the noise seed, friction and mass error)")
@@ -516,9 +604,6 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     from eventwalk.courses import FAMILIES
     from eventwalk.experiments.bench import MAX_COURSES, MAX_SEED, run_bench
-    from eventwalk.experiments.executors import EXECUTORS, make_executor
-    from eventwalk.experiments.reproduce import SweepProgressPrinter
-    from eventwalk.experiments.store import RunStore
 
     families = list(args.family) if args.family else list(FAMILIES)
     for f in families:
@@ -534,34 +619,40 @@ def cmd_bench(args: argparse.Namespace) -> int:
         raise UsageError(f"--courses {args.courses} is out of range [1, {MAX_COURSES}]")
     if not 0 <= args.seed <= MAX_SEED:
         raise UsageError(f"--seed {args.seed} is out of range [0, {MAX_SEED}]")
-    workers = _workers(args)
-    if args.executor not in EXECUTORS:
-        raise UsageError(f"--executor {args.executor!r} is not one of {', '.join(EXECUTORS)}")
-    if args.address is not None and args.executor != "ray":
-        raise UsageError("--address applies to --executor ray only")
-    if args.out.exists() and not args.out.is_dir():
-        raise UsageError(f"--out {args.out} is a file, expected a folder")
+    executor_name, workers = _pool(args)
     db = args.db if args.db is not None else args.out / "bench.sqlite"
-    if db.is_dir():
-        raise UsageError(f"--db {db} is a folder, expected a file")
-    _check_writable("--json", args.json)
-    if args.json is not None and args.json.resolve() == db.resolve():
-        raise UsageError(f"--json {args.json} is the results store --db")
-    try:
-        executor = make_executor(args.executor, workers, args.address)
-    except ConfigError as e:
-        raise UsageError(str(e)) from None
+    check_sweep_paths(args, db)  # the same --out, --db and --json as the sweep's
+
+    from eventwalk.experiments.executors import make_executor
+    from eventwalk.experiments.progress import SweepProgressPrinter
+
     progress = SweepProgressPrinter(sys.stderr)
+    store = _open_store("--db", db, progress.warn)
+    try:
+        executor = make_executor(executor_name, workers, args.address)
+    except ConfigError as e:
+        store.close()
+        raise UsageError(str(e)) from None
     t0 = time.perf_counter()
     try:
-        with RunStore(db) as store:
+        with store:
             runs = run_bench(families, args.courses, modes, args.seed, paper=args.paper,
                              executor=executor, store=store, progress=progress)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:
         progress.finish()
-        print(f"eventwalk: interrupted; the finished runs are stored in {db} (a rerun "
+        what = "terminated (SIGTERM)" if isinstance(e, Terminated) else "interrupted"
+        print(f"eventwalk: {what}; the finished runs are stored in {db} (a rerun "
               "resumes)", file=sys.stderr)
-        return 130
+        return EXIT_SIGTERM if isinstance(e, Terminated) else EXIT_SIGINT
+    except ConfigError as e:
+        progress.finish()
+        raise UsageError(str(e)) from None
+    except Exception as e:
+        progress.finish()
+        from eventwalk.experiments.scenarios import one_line
+
+        raise RunFailed(f"a run failed: {one_line(e)} (finished runs are stored in {db}; a "
+                        "rerun resumes)") from None
     finally:
         executor.close()
     progress.finish()
@@ -570,7 +661,7 @@ def cmd_bench(args: argparse.Namespace) -> int:
 
     command = " ".join(["eventwalk", "bench", "--family", *families, "--courses",
                         str(args.courses), "--mode", *modes, "--seed", str(args.seed),
-                        "--workers", str(workers)] + (["--paper"] if args.paper else []))
+                        "--workers", str(executor.workers)] + (["--paper"] if args.paper else []))
     doc = write_outputs(runs, args.out, wall, command)
     if args.json is not None:
         args.json.write_text(json.dumps(doc, indent=2) + "\n")
@@ -579,34 +670,39 @@ def cmd_bench(args: argparse.Namespace) -> int:
         print(f"{f:<14} {rates}")
     print(f"wrote {args.out / 'bench.md'} ({wall:.1f} s; {runs.n_computed} runs computed, "
           f"{runs.n_cached} from the store)")
-    return 0
+    return EXIT_OK
+
+
+COMMANDS["bench"] = cmd_bench
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
+    in_main = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _on_sigterm) if in_main else None
     try:
         args = parser.parse_args(argv)
-        if args.command == "walk":
-            return cmd_walk(args)
-        if args.command == "model":
-            return cmd_model(args)
-        if args.command == "sweep":
-            return cmd_sweep(args)
-        if args.command == "reproduce":
-            return cmd_reproduce(args)
-        if args.command == "config":
-            return cmd_config(args)
-        if args.command == "bench":
-            return cmd_bench(args)
-        raise UsageError(f"unknown command {args.command}")
+        command = COMMANDS.get(args.command)
+        if command is None:
+            raise UsageError(f"unknown command {args.command}")
+        return command(args)
     except (UsageError, ConfigError) as e:  # ConfigError: a --config file, named in it
         print(f"eventwalk: error: {e}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
+    except RunFailed as e:
+        print(f"eventwalk: error: {e}", file=sys.stderr)
+        return EXIT_FAILED
+    except Terminated:
+        print("eventwalk: terminated (SIGTERM)", file=sys.stderr)
+        return EXIT_SIGTERM
     except KeyboardInterrupt:
         print("eventwalk: interrupted", file=sys.stderr)
-        return 130
+        return EXIT_SIGINT
     except BrokenPipeError:  # output piped into e.g. head
-        return 0
+        return EXIT_OK
+    finally:
+        if in_main:
+            signal.signal(signal.SIGTERM, previous)
 
 
 if __name__ == "__main__":

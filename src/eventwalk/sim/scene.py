@@ -86,6 +86,7 @@ def build_scene(
                     "name": f"terrain_{i}", "class": "world", "type": "box",
                     "pos": _f(*box.center), "size": _f(*box.half_size), "material": "terrain",
                     "friction": _f(box.friction, 0.005, 0.0001),
+                    # a turned box (Box.yaw_deg) about the vertical through its centre
                     **({"euler": _f(0.0, 0.0, math.radians(box.yaw_deg))} if box.yaw_deg else {}),
                 },
             )
