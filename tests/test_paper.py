@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import pytest
 
 from eventwalk.config import RunConfig
-from eventwalk.paper import BEYOND_PAPER, paper_config
+from eventwalk.paper import BEYOND_PAPER, EXPERIMENTAL, paper_config
 
 
 def test_every_listed_switch_is_a_boolean_on_by_default() -> None:
     cfg = RunConfig()
     for dotted in BEYOND_PAPER:
         section, name = dotted.split(".")
-        assert getattr(getattr(cfg, section), name) is True
+        assert getattr(getattr(cfg, section), name) is (dotted not in EXPERIMENTAL)
     off = paper_config(cfg)
     for dotted in BEYOND_PAPER:
         section, name = dotted.split(".")
@@ -28,3 +30,26 @@ def test_paper_config_turns_switches_off() -> None:
     assert off.replace(events=cfg.events) == cfg
     with pytest.raises(TypeError, match="events.energy_k is not a boolean switch"):
         paper_config(cfg, ("events.energy_k",))
+
+
+def test_the_switches_of_issue_9_are_listed() -> None:
+    assert set(BEYOND_PAPER) == {"events.partial_foothold", "events.glide_deadband"}
+    assert set(EXPERIMENTAL) <= set(BEYOND_PAPER)
+    assert paper_config(RunConfig()) != RunConfig()
+    # an experimental switch turned on in a config file is off again with --paper
+    on = RunConfig().replace(events=dataclasses.replace(RunConfig().events, partial_foothold=True))
+    assert paper_config(on).events.partial_foothold is False
+
+
+def test_reproduces_walk_commands_name_the_papers_controller() -> None:
+    # reproduce() runs paper_config(base); the walk command it prints for a figure says so
+    from pathlib import Path
+
+    from eventwalk.experiments.report_sections import walk_command as _walk_command
+    from eventwalk.experiments.scenarios import PLATFORM_CONFIG, RunSpec
+
+    spec = RunSpec("platform", "impact+glide", 0.05)
+    paper = _walk_command(spec, paper_config(PLATFORM_CONFIG), Path("p.png"))
+    assert paper is not None and " --paper " in paper
+    ours = _walk_command(spec, PLATFORM_CONFIG, Path("p.png"))
+    assert ours is not None and "--paper" not in ours

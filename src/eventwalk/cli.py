@@ -524,7 +524,7 @@ COMMANDS = {"walk": cmd_walk, "model": cmd_model, "sweep": cmd_sweep,
 def _add_paper_flag(p: argparse.ArgumentParser) -> None:
     p.add_argument("--paper", action="store_true",
                    help="the paper's controller: every response beyond it off "
-                   "(eventwalk.paper.BEYOND_PAPER; empty today)")
+                   "(eventwalk.paper.BEYOND_PAPER)")
 
 
 def _add_bench_parser(sub: Any) -> None:

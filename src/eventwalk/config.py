@@ -240,6 +240,27 @@ class EventConfig:
     stop_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.05
     """Duration of the impact phase's stop trajectory of the swing foot [s] (at most the
     rest of the SSP)."""
+    partial_foothold: bool = False
+    """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): keep the ZMP on the part of a
+    standing foot's sole that carries load when its CoP cannot reach the reference (a heel
+    or toe on an edge; control/foot_support.py, phases/partial_foothold.py). Event-based
+    modes only. Off by default (``eventwalk.paper.EXPERIMENTAL``): measured, it breaks the
+    paper's platform protocol at 6 cm and the obstacle scenario at 5.5-7 cm (docs/results.md)."""
+    glide_deadband: bool = True
+    """Beyond the paper: the glide's foothold rule (eq. 8) is weighted by how far the swing
+    foot has been lowered, zero within ``deadband_height`` (planning/deadband.py)."""
+    deadband_height: Annotated[float, Range(0.0, 0.05, "m")] = 0.01
+    """Descent below the planned height that moves no foothold [m]."""
+    deadband_ramp: Annotated[float, Range(0.0, 0.05, "m")] = 0.01
+    """Further descent over which the rule is blended in [m]."""
+    partial_cop_error: Annotated[float, Range(0.005, 0.1, "m")] = 0.03
+    """CoP error along the sole above which a loaded foot counts as partially supported [m]."""
+    partial_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.04
+    """How long that error must last [s]."""
+    partial_load: Annotated[float, Range(0.0, 1.0)] = 0.6
+    """Share of the robot's weight the foot must carry for the test."""
+    partial_margin: Annotated[float, Range(0.0, 0.05, "m")] = 0.015
+    """The ZMP is kept this far inside the supported part of the sole [m]."""
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` unless every field is in its range."""

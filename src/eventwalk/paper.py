@@ -5,10 +5,13 @@ switch of :class:`~eventwalk.config.RunConfig`, on by default, named here by its
 field name. :func:`paper_config` turns them all off: the ``--paper`` flag of ``walk``,
 ``sweep`` and ``bench``.
 
-Today the list is empty: the controller is the paper's (with the reproduction's own
-engineering choices, e.g. ``events.glide_lateral``, which applies the paper's own
-frontal-plane statement), so ``--paper`` changes nothing yet. Issue 9, part 2 adds the
-switches.
+The switches (issue 9, part 2; docs/robustness.md): ``events.glide_deadband`` (the
+glide's foothold response weighted by the descent found) and, experimental and off by
+default, ``events.partial_foothold`` (the ZMP kept on the part of a sole that carries
+load). The reproduction's own engineering
+choices (e.g. ``events.glide_lateral``, which applies the paper's own frontal-plane
+statement) are not on the list: they are part of the paper's controller here.
+``eventwalk reproduce`` runs :func:`paper_config` of its base configuration.
 """
 
 from __future__ import annotations
@@ -17,9 +20,16 @@ import dataclasses
 
 from eventwalk.config import RunConfig
 
-BEYOND_PAPER: tuple[str, ...] = ()
+BEYOND_PAPER: tuple[str, ...] = (
+    "events.partial_foothold",
+    "events.glide_deadband",
+)
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
-paper; each is a ``bool``, ``True`` by default."""
+paper; each is a ``bool``, ``True`` by default unless it is in :data:`EXPERIMENTAL`."""
+
+EXPERIMENTAL: tuple[str, ...] = ("events.partial_foothold",)
+"""Switches of :data:`BEYOND_PAPER` that are off by default: measured worse than the paper
+somewhere (docs/results.md); ``--paper`` still turns them off if a config file set them."""
 
 
 def paper_config(cfg: RunConfig, switches: tuple[str, ...] | None = None) -> RunConfig:

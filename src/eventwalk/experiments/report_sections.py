@@ -16,6 +16,7 @@ from typing import Any
 from eventwalk.config import MODES, RunConfig
 from eventwalk.experiments.report import table1_markdown
 from eventwalk.experiments.scenarios import LoggedRun, RunSpec, fmt_cm, mode_config
+from eventwalk.paper import paper_config
 from eventwalk.sim.terrain import DEFAULT_OBSTACLE_HEIGHT
 
 Runs = Mapping[RunSpec, LoggedRun]
@@ -33,12 +34,15 @@ def walk_command(
         mode=spec.mode,
         gait=GaitConfig(n_steps=g.n_steps, step_length=g.step_length, step_time=g.step_time),
     )
-    if cli != mode_config(spec.mode, base):
+    wanted = mode_config(spec.mode, base)
+    paper = cli != wanted and paper_config(cli) == wanted  # reproduce: the paper's controller
+    if cli != wanted and not paper:
         return None
     return (
         f"eventwalk walk --mode {spec.mode} --terrain {spec.scenario} "
         f"--height {spec.height_m:g} --steps {g.n_steps} --step-length {g.step_length:g} "
-        f"--step-time {g.step_time:g} --seed {spec.seed} {flag} {shlex.quote(str(path))}"
+        f"--step-time {g.step_time:g} --seed {spec.seed}{' --paper' * paper} {flag} "
+        f"{shlex.quote(str(path))}"
     )
 
 

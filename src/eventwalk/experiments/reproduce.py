@@ -61,6 +61,7 @@ from eventwalk.experiments.scenarios import (
 )
 from eventwalk.experiments.store import RunStore
 from eventwalk.experiments.sweep import ModeProgress, SweepResult, sweep_modes
+from eventwalk.paper import paper_config
 from eventwalk.sim.terrain import DEFAULT_EDGE, DEFAULT_OBSTACLE_HEIGHT, DEFAULT_OBSTACLE_X
 
 QUICK_INCREMENT = 0.005
@@ -289,7 +290,7 @@ def reproduce(
     t_start = time.perf_counter()
     s = settings
     out = Path(s.out)
-    base = s.base
+    base = paper_config(s.base)  # Table 1 is the paper's experiment: every switch off
     executor = make_exec(s.executor, s.workers, s.address)
     out.mkdir(parents=True, exist_ok=True)
     workers = executor.workers

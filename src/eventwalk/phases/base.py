@@ -29,6 +29,7 @@ from typing import Any, ClassVar, NamedTuple
 from eventwalk.config import RunConfig
 from eventwalk.planning.leg_reach import LegMargins
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
+from eventwalk.planning.support_limits import FootSupport
 from eventwalk.types import LEFT, SIDES, FloatArray, PhaseName, Side
 
 Vec3 = tuple[float, float, float]
@@ -109,12 +110,15 @@ class PhaseFeedback(NamedTuple):
             actually stopped.
         swing_offset: each foot's latest vertical offset by the force control's lowering
             (the glide's descent) [m].
+        support: the partial footholds found this cycle (foot, supported part of its sole;
+            :mod:`eventwalk.control.foot_support`), usually none.
         margins: the legs' vertical margins of the glide's command (swing reach, stance
             room; ``impact+glide+height`` only, else ``None``).
     """
 
     feet_measured: dict[Side, Vec3]
     swing_offset: dict[Side, float]
+    support: tuple[tuple[Side, FootSupport], ...] = ()
     margins: LegMargins | None = None
 
 
