@@ -35,10 +35,12 @@ def test_paper_config_turns_switches_off() -> None:
 def test_the_switches_of_issue_9_are_listed() -> None:
     assert set(BEYOND_PAPER) == {"events.partial_foothold", "events.glide_deadband"}
     assert set(EXPERIMENTAL) <= set(BEYOND_PAPER)
-    assert paper_config(RunConfig()) != RunConfig()
-    # an experimental switch turned on in a config file is off again with --paper
-    on = RunConfig().replace(events=dataclasses.replace(RunConfig().events, partial_foothold=True))
-    assert paper_config(on).events.partial_foothold is False
+    # both are experimental today: the default controller is the paper's
+    assert set(EXPERIMENTAL) == set(BEYOND_PAPER) and paper_config(RunConfig()) == RunConfig()
+    # a switch turned on in a config file is off again with --paper
+    for name in ("partial_foothold", "glide_deadband"):
+        on = RunConfig().replace(events=dataclasses.replace(RunConfig().events, **{name: True}))
+        assert getattr(paper_config(on).events, name) is False
 
 
 def test_reproduces_walk_commands_name_the_papers_controller() -> None:
@@ -49,7 +51,8 @@ def test_reproduces_walk_commands_name_the_papers_controller() -> None:
     from eventwalk.experiments.scenarios import PLATFORM_CONFIG, RunSpec
 
     spec = RunSpec("platform", "impact+glide", 0.05)
-    paper = _walk_command(spec, paper_config(PLATFORM_CONFIG), Path("p.png"))
-    assert paper is not None and " --paper " in paper
-    ours = _walk_command(spec, PLATFORM_CONFIG, Path("p.png"))
-    assert ours is not None and "--paper" not in ours
+    events = dataclasses.replace(PLATFORM_CONFIG.events, glide_deadband=True)
+    ours = PLATFORM_CONFIG.replace(events=events)  # a base with a switch on
+    paper = _walk_command(spec, paper_config(ours), Path("p.png"))
+    assert paper is not None and "--paper" not in paper  # the default is the paper's today
+    assert _walk_command(spec, paper_config(PLATFORM_CONFIG), Path("p.png")) == paper

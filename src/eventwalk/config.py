@@ -245,9 +245,12 @@ class EventConfig:
     or toe on an edge; control/foot_support.py, phases/partial_foothold.py). Event-based
     modes only. Off by default (``eventwalk.paper.EXPERIMENTAL``): measured, it breaks the
     paper's platform protocol at 6 cm and the obstacle scenario at 5.5-7 cm (docs/results.md)."""
-    glide_deadband: bool = True
+    glide_deadband: bool = False
     """Beyond the paper: the glide's foothold rule (eq. 8) is weighted by how far the swing
-    foot has been lowered, zero within ``deadband_height`` (planning/deadband.py)."""
+    foot has been lowered, zero within ``deadband_height`` (planning/deadband.py). Off by
+    default (``eventwalk.paper.EXPERIMENTAL``): measured, it ties the paper's controller on
+    the benchmark (4 courses per family, seeds 0 and 1) and walks one obstacle height fewer
+    (docs/results.md)."""
     deadband_height: Annotated[float, Range(0.0, 0.05, "m")] = 0.01
     """Descent below the planned height that moves no foothold [m]."""
     deadband_ramp: Annotated[float, Range(0.0, 0.05, "m")] = 0.01

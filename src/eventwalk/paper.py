@@ -5,10 +5,10 @@ switch of :class:`~eventwalk.config.RunConfig`, on by default, named here by its
 field name. :func:`paper_config` turns them all off: the ``--paper`` flag of ``walk``,
 ``sweep`` and ``bench``.
 
-The switches (issue 9, part 2; docs/robustness.md): ``events.glide_deadband`` (the
-glide's foothold response weighted by the descent found) and, experimental and off by
-default, ``events.partial_foothold`` (the ZMP kept on the part of a sole that carries
-load). The reproduction's own engineering
+The switches (issue 9, part 2; docs/robustness.md), both experimental and off by default
+until the benchmark shows them better than the paper: ``events.glide_deadband`` (the
+glide's foothold response weighted by the descent found) and ``events.partial_foothold``
+(the ZMP kept on the part of a sole that carries load). The reproduction's own engineering
 choices (e.g. ``events.glide_lateral``, which applies the paper's own frontal-plane
 statement) are not on the list: they are part of the paper's controller here.
 ``eventwalk reproduce`` runs :func:`paper_config` of its base configuration.
@@ -27,7 +27,7 @@ BEYOND_PAPER: tuple[str, ...] = (
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
 paper; each is a ``bool``, ``True`` by default unless it is in :data:`EXPERIMENTAL`."""
 
-EXPERIMENTAL: tuple[str, ...] = ("events.partial_foothold",)
+EXPERIMENTAL: tuple[str, ...] = ("events.partial_foothold", "events.glide_deadband")
 """Switches of :data:`BEYOND_PAPER` that are off by default: measured worse than the paper
 somewhere (docs/results.md); ``--paper`` still turns them off if a config file set them."""
 

@@ -17,11 +17,14 @@ from eventwalk.planning.three_mass import ThreeMassParams
 DT = 0.001
 
 
-def make(mode: str, n_steps: int = 3, paper: bool = True) -> PhaseMachine:
-    """A machine with the paper's controller (``paper=False``: the switches beyond it on)."""
+def make(mode: str, n_steps: int = 3, paper: bool = True, **events: bool) -> PhaseMachine:
+    """A machine with the paper's controller (``paper=False``: the defaults, with the
+    ``events`` switches given turned on)."""
     cfg = RunConfig(mode=mode, gait=dataclasses.replace(GaitConfig(), n_steps=n_steps))
     if paper:
         cfg = paper_config(cfg)
+    if events:
+        cfg = cfg.replace(events=dataclasses.replace(cfg.events, **events))
     left0, right0 = np.array([0.0, 0.095, 0.0]), np.array([0.0, -0.095, 0.0])
     steps = plan_straight(cfg.gait, left0, right0)
     masses = ThreeMassParams(m_body=51.0, m_foot=4.6, foot_height=0.26)
@@ -123,7 +126,7 @@ def test_late_contact_glides_and_shortens_the_dsp() -> None:
 def test_a_glide_that_found_the_ground_within_the_deadband_keeps_the_full_dsp() -> None:
     # eq. (D3): the scripted feedback reports no descent (0 < h_0 = 1 cm): w = 0, so the DSP
     # after a 0.1 s glide keeps t_d and the next step starts 0.1 s later than planned
-    m = make("impact+glide", paper=False)
+    m = make("impact+glide", paper=False, glide_deadband=True)
     t0, t1 = ssp_window(m, 1)
     t_d = m.cfg.gait.t_dsp
     late = 0.1
