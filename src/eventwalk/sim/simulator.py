@@ -165,6 +165,10 @@ class Simulator:
         if any(ft[i].stop != ft[i + 1].start for i in range(3)):
             raise RuntimeError("F/T sensors are not contiguous")
         self._sl_ft = slice(ft[0].start, ft[-1].stop)
+        self._sign = np.ones(m.nsensordata)
+        """``sensordata`` times this is the record's data: the F/T readings negated (MuJoCo:
+        the leg on the foot; the record: the foot on the leg)."""
+        self._sign[self._sl_ft] = -1.0
         self._sl_lf, self._sl_lt, self._sl_rf, self._sl_rt = ft
         self._sl_sole_l = self._pair(sl["l_heel_touch"], sl["l_toe_touch"])
         self._sl_sole_r = self._pair(sl["r_heel_touch"], sl["r_toe_touch"])
@@ -295,9 +299,7 @@ class Simulator:
 
     def read_sensors(self) -> SensorRecord:
         """This cycle's sensor record, from ``data.sensordata`` only (see module docstring)."""
-        sd = self._d_sensordata.copy()
-        ft = sd[self._sl_ft]
-        np.negative(ft, out=ft)  # MuJoCo: leg on foot -> record: foot on leg
+        sd = self._d_sensordata * self._sign  # a new array (the F/T sign of ``_sign``)
         quat = sd[self._sl_quat]
         if self._noisy:
             i = self._noise_i
@@ -386,10 +388,9 @@ class Simulator:
         p2 = float(qpos.dot(qpos))
         if not p2 < MAX_QPOS * MAX_QPOS:
             return f"diverged: |qpos| = {math.sqrt(p2):.3g} at t={d.time:.4f}"
-        ncon = d.ncon
-        if ncon:
+        if d.ncon:
             fall = self._fall_list
-            for g1, g2 in d.contact.geom[:ncon].tolist():  # the first hit, row-major order
+            for g1, g2 in d.contact.geom.tolist():  # (d.contact: the ncon active contacts)
                 if fall[g1] or fall[g2]:
                     name = self.model.geom(g1 if fall[g1] else g2).name
                     return f"fell: {name} touches the ground at t={d.time:.3f}"
