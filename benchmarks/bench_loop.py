@@ -7,6 +7,10 @@ Prints, for a flat-ground walk of the default gait:
 * the controller's time per 1 ms cycle (median, p95) and the simulator's,
 * the time of one horizon replan (median, p95), and its ratio to the 1 ms target.
 
+``--stages`` instead prints where a cycle's time goes: the wall time of each stage of
+``WalkingController.step`` and of each part of the simulator's cycle (a timer around each
+call, about 0.1 us each; the median call times the calls per cycle).
+
 ``--against SRC`` also times another source tree (e.g. the commit before a change, checked
 out elsewhere: ``--against /work/wt-base/src``): each round runs one walk of this tree and
 one of that tree, each in a fresh subprocess pinned to one core, interleaved, and prints
@@ -96,6 +100,81 @@ def measure(steps: int, replans: bool) -> dict[str, float]:
     return out
 
 
+_CONTROLLER_STAGES = (
+    # (label, the called object's attribute of the controller ("": itself), method, nested in
+# the row above)
+    ("contact", "contacts", "update", False),
+    ("phase machine", "machine", "update", False),
+    ("pattern sample", "pattern", "sample", True),
+    ("estimation", "", "_estimate", False),
+    ("model CoM (x2: estimate, CoM match)", "estimator", "com", True),
+    ("glide lowering", "", "_lower_swing", False),
+    ("stabilizer", "", "_stabilize", False),
+    ("foot heights", "", "_foot_heights", False),
+    ("body lowering", "", "_lower_body", False),
+    ("leg targets (2 calls, 1 in feedforward)", "", "_leg_targets", False),
+    ("leg IK (2 calls, 1 in feedforward)", "", "_solve_legs", False),
+    ("CoM match", "", "_match_com", False),
+    ("feedforward (its targets and IK too)", "", "_feedforward", False),
+    ("phase feedback", "", "_phase_feedback", False),
+    ("telemetry", "", "_telemetry", False),
+)
+_SIMULATOR_PARTS = ("read_sensors", "apply", "step", "check")
+
+
+def stages(steps: int) -> None:
+    """Print each stage's median wall time per cycle (module docstring)."""
+    from eventwalk.config import GaitConfig, RunConfig
+    from eventwalk.sim.simulator import Simulator
+    from eventwalk.sim.terrain import flat
+    from eventwalk.walking.controller import WalkingController
+
+    cfg = RunConfig(gait=dataclasses.replace(GaitConfig(), n_steps=steps))
+    sim = Simulator(cfg.robot, cfg.sim, flat().boxes)
+    ctl = WalkingController(cfg)
+    sim.reset(*ctl.initial_pose())
+    calls: dict[str, list[float]] = {}
+    clock = time.perf_counter
+
+    def timed(obj: object, name: str, label: str) -> None:
+        f = getattr(obj, name)
+        out = calls.setdefault(label, [])
+
+        def wrapper(*a: object, **k: object) -> object:
+            t0 = clock()
+            r = f(*a, **k)
+            out.append(clock() - t0)
+            return r
+
+        setattr(obj, name, wrapper)
+
+    for label, path, name, _ in _CONTROLLER_STAGES:
+        timed(getattr(ctl, path) if path else ctl, name, label)
+    timed(ctl, "step", "controller step")
+    for name in _SIMULATOR_PARTS:
+        timed(sim, name, f"simulator {name}")
+    n = int(round(ctl.done_time / cfg.sim.control_dt))
+    total = np.empty(n)
+    for i in range(n):
+        t0 = clock()
+        sim.apply(ctl.step(sim.read_sensors()))
+        sim.step()
+        failure = sim.check()
+        total[i] = clock() - t0
+        if failure is not None:
+            raise SystemExit(f"the benchmark walk failed: {failure}")
+    per_cycle = {k: float(np.median(v)) * US * len(v) / n for k, v in calls.items()}
+    whole = per_cycle["controller step"]
+    print(f"where a cycle's time goes ({steps}-step walk, one core, median per call x calls "
+          f"per cycle; a whole cycle: median {float(np.median(total)) * US:.1f} us)")
+    for label, _, _, nested in _CONTROLLER_STAGES:
+        share = 100.0 * per_cycle[label] / whole
+        print(f"  {'  ' if nested else ''}{label:38s} {per_cycle[label]:6.1f} us  {share:4.0f} %")
+    print(f"  {'controller, the whole step':38s} {whole:6.1f} us   (shares above: of this)")
+    for name in _SIMULATOR_PARTS:
+        print(f"  {'simulator ' + name:38s} {per_cycle['simulator ' + name]:6.1f} us")
+
+
 def _subprocess(src: str, steps: int) -> dict[str, float]:
     env = {**os.environ, "PYTHONPATH": src}
     cmd = [sys.executable, __file__, "--worker", "--steps", str(steps)]
@@ -144,8 +223,13 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=8)
     ap.add_argument("--against", metavar="SRC", help="another source tree to time alongside")
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--stages", action="store_true", help="where a cycle's time goes")
     ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.stages:
+        _one_core()
+        stages(args.steps)
+        return
     if args.worker:
         _one_core()
         print(json.dumps(measure(args.steps, replans=False)))
