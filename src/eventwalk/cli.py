@@ -122,6 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     walk.add_argument("--plot", type=_path_arg, help="write a PNG of the walk here")
     walk.add_argument("--video", type=_path_arg, help="write an MP4 (off-screen rendering) here")
     _add_view_flags(walk)
+    _add_paper_flag(walk)
 
     model = sub.add_parser("model", help="write the generated MuJoCo model (MJCF)")
     model.add_argument("--out", type=_path_arg, required=True, help="the MJCF file to write")
@@ -141,6 +142,8 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--json", type=_path_arg, help="write the sweep result here")
     sweep.add_argument("--seed", type=int, default=0, help="seed of the sensor noise, 0..2**63-1")
     add_config_argument(sweep)
+    _add_paper_flag(sweep)
+    _add_bench_parser(sub)
 
     rep = sub.add_parser("reproduce", help="the paper's Table 1, Figs 8-11 and a video")
     rep.add_argument("--out", type=_path_arg, required=True, help="output folder (report.md)")
@@ -245,6 +248,13 @@ def cmd_walk(args: argparse.Namespace) -> int:
     check_walk_paths(args)
     try:
         terrain = parse_terrain(args.terrain, args.height)
+        plant = None
+        if terrain.course is not None:  # a benchmark course: its gait and nuisances
+            cfg, plant, args.seed = _course_walk(args, terrain, cfg)
+        elif args.paper:
+            from eventwalk.paper import paper_config
+
+            cfg = paper_config(cfg)
         cfg = fit_max_time(cfg)
     except (TerrainError, ConfigError) as e:
         raise UsageError(str(e)) from None
@@ -264,6 +274,7 @@ def cmd_walk(args: argparse.Namespace) -> int:
             video_path=args.video,
             viewer=viewer,
             height_m=args.height or 0.0,
+            plant=plant,
             observers=[recording] if recording is not None else [],
         )
         if recording is not None and log is not None:
@@ -416,8 +427,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     from eventwalk.experiments.progress import SweepProgressPrinter, sweep_summary
     from eventwalk.experiments.scenarios import PLATFORM_CONFIG, platform_jobs
     from eventwalk.experiments.sweep import sweep_modes
+    from eventwalk.paper import paper_config
 
-    base = fit_max_time(config_of_args(args, PLATFORM_CONFIG))
+    base = config_of_args(args, PLATFORM_CONFIG)
+    if args.paper:
+        base = paper_config(base)
+    base = fit_max_time(base)
     progress = SweepProgressPrinter(sys.stderr)
     store = _open_store("--db", db, progress.warn)
     try:
@@ -501,6 +516,164 @@ def cmd_reproduce(args: argparse.Namespace) -> int:
 
 COMMANDS = {"walk": cmd_walk, "model": cmd_model, "sweep": cmd_sweep,
             "reproduce": cmd_reproduce, "config": cmd_config}
+
+
+# -- bench ------------------------------------------------------------------------------------
+
+
+def _add_paper_flag(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--paper", action="store_true",
+                   help="the paper's controller: every response beyond it off "
+                   "(eventwalk.paper.BEYOND_PAPER; empty today)")
+
+
+def _add_bench_parser(sub: Any) -> None:
+    from eventwalk.courses import FAMILIES
+    from eventwalk.experiments.bench import MAX_COURSES, MAX_SEED
+
+    b = sub.add_parser("bench", help="success rates on seeded blind courses (issue 9)")
+    b.add_argument("--family", nargs="+", default=None, metavar="F",
+                   help=f"course families (default all): {', '.join(FAMILIES)}")
+    b.add_argument("--courses", type=int, default=40,
+                   help=f"courses per family, 1..{MAX_COURSES} (default 40)")
+    b.add_argument("--mode", nargs="+", default=None, metavar="M",
+                   help=f"control modes (default all): {', '.join(MODES)}")
+    b.add_argument("--seed", type=int, default=0, help=f"benchmark seed, 0..{MAX_SEED}")
+    _add_pool_flags(b)
+    b.add_argument("--db", type=Path, default=None,
+                   help="results store (default <out>/bench.sqlite)")
+    b.add_argument("--out", type=Path, default=Path("out/bench"),
+                   help="output folder: bench.md, bench.json, bench.png (default out/bench)")
+    b.add_argument("--json", type=Path, help="write the summary object here too")
+    _add_paper_flag(b)
+    b.add_argument("--export", nargs=3, metavar=("FAMILY", "SEED", "PATH.toml"),
+                   help="write course SEED of FAMILY as a terrain file and exit")
+
+
+def _course_walk(
+    args: argparse.Namespace, terrain: Any, cfg: RunConfig
+) -> tuple[RunConfig, Any, int]:
+    """``walk --terrain COURSE.toml``: ``cfg`` (``--mode``, ``--config``) with the gait, the
+    plant and the noise seed of the file's [course] table."""
+    from eventwalk.experiments.bench import course_setup
+
+    given = {"steps": args.steps, "step_length": args.step_length,
+             "step_time": args.step_time, "seed": args.seed or None}
+    for name, value in given.items():
+        if value is not None:
+            raise UsageError(
+                f"--{name.replace('_', '-')} does not apply to {args.terrain}: its [course] "
+                "table sets the gait and the noise seed"
+            )
+    try:
+        return course_setup(terrain, cfg.mode, args.paper, base=cfg)
+    except ConfigError as e:
+        raise UsageError(f"{args.terrain}: {e}") from None
+
+
+def _bench_export(args: argparse.Namespace) -> int:
+    from eventwalk.courses import FAMILIES, generate
+    from eventwalk.sim.terrain import to_toml
+
+    family, seed_text, path_text = args.export
+    if family not in FAMILIES:
+        raise UsageError(f"--export FAMILY {family!r} is not one of {', '.join(FAMILIES)}")
+    try:
+        seed = int(seed_text)
+    except ValueError:
+        raise UsageError(f"--export SEED must be an integer >= 0, got {seed_text!r}") from None
+    if not 0 <= seed < 2**63:
+        raise UsageError(f"--export SEED {seed} is out of range [0, 2**63)")
+    path = Path(path_text)
+    if path.suffix.lower() != ".toml":
+        raise UsageError(f"--export PATH {path} must end in .toml")
+    if path.exists():
+        raise UsageError(f"--export PATH {path} exists (never overwritten): choose another")
+    if not path.parent.is_dir():
+        raise UsageError(f"--export PATH {path}: folder {path.parent} does not exist")
+    path.write_text(to_toml(generate(family, seed)))
+    print(f"wrote {path}; replay: eventwalk walk --terrain {path} --mode MODE "
+          f"(the [course] table sets the gait, the noise seed, friction and mass error)")
+    return 0
+
+
+def cmd_bench(args: argparse.Namespace) -> int:
+    if args.export is not None:
+        return _bench_export(args)
+    import time
+
+    from eventwalk.courses import FAMILIES
+    from eventwalk.experiments.bench import MAX_COURSES, MAX_SEED, run_bench
+
+    families = list(args.family) if args.family else list(FAMILIES)
+    for f in families:
+        if f not in FAMILIES:
+            raise UsageError(f"--family {f!r} is not one of {', '.join(FAMILIES)}")
+    modes = list(args.mode) if args.mode else list(MODES)
+    for m in modes:
+        if m not in MODES:
+            raise UsageError(f"--mode {m!r} is not one of {', '.join(MODES)}")
+    if len(set(families)) < len(families) or len(set(modes)) < len(modes):
+        raise UsageError("--family and --mode take each value once")
+    if not 1 <= args.courses <= MAX_COURSES:
+        raise UsageError(f"--courses {args.courses} is out of range [1, {MAX_COURSES}]")
+    if not 0 <= args.seed <= MAX_SEED:
+        raise UsageError(f"--seed {args.seed} is out of range [0, {MAX_SEED}]")
+    executor_name, workers = _pool(args)
+    db = args.db if args.db is not None else args.out / "bench.sqlite"
+    check_sweep_paths(args, db)  # the same --out, --db and --json as the sweep's
+
+    from eventwalk.experiments.executors import make_executor
+    from eventwalk.experiments.progress import SweepProgressPrinter
+
+    progress = SweepProgressPrinter(sys.stderr)
+    store = _open_store("--db", db, progress.warn)
+    try:
+        executor = make_executor(executor_name, workers, args.address)
+    except ConfigError as e:
+        store.close()
+        raise UsageError(str(e)) from None
+    t0 = time.perf_counter()
+    try:
+        with store:
+            runs = run_bench(families, args.courses, modes, args.seed, paper=args.paper,
+                             executor=executor, store=store, progress=progress)
+    except KeyboardInterrupt as e:
+        progress.finish()
+        what = "terminated (SIGTERM)" if isinstance(e, Terminated) else "interrupted"
+        print(f"eventwalk: {what}; the finished runs are stored in {db} (a rerun "
+              "resumes)", file=sys.stderr)
+        return EXIT_SIGTERM if isinstance(e, Terminated) else EXIT_SIGINT
+    except ConfigError as e:
+        progress.finish()
+        raise UsageError(str(e)) from None
+    except Exception as e:
+        progress.finish()
+        from eventwalk.experiments.scenarios import one_line
+
+        raise RunFailed(f"a run failed: {one_line(e)} (finished runs are stored in {db}; a "
+                        "rerun resumes)") from None
+    finally:
+        executor.close()
+    progress.finish()
+    wall = time.perf_counter() - t0
+    from eventwalk.experiments.bench_report import write_outputs
+
+    command = " ".join(["eventwalk", "bench", "--family", *families, "--courses",
+                        str(args.courses), "--mode", *modes, "--seed", str(args.seed),
+                        "--workers", str(executor.workers)] + (["--paper"] if args.paper else []))
+    doc = write_outputs(runs, args.out, wall, command)
+    if args.json is not None:
+        args.json.write_text(json.dumps(doc, indent=2) + "\n")
+    for f, by_mode in doc["families"].items():
+        rates = "  ".join(f"{m} {s['succeeded']}/{s['courses']}" for m, s in by_mode.items())
+        print(f"{f:<14} {rates}")
+    print(f"wrote {args.out / 'bench.md'} ({wall:.1f} s; {runs.n_computed} runs computed, "
+          f"{runs.n_cached} from the store)")
+    return EXIT_OK
+
+
+COMMANDS["bench"] = cmd_bench
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -24,6 +24,7 @@ import numpy as np
 from eventwalk.config import ConfigError, RunConfig
 from eventwalk.experiments.walk_log import LOG_COLUMNS, PHASES, LogRecorder, WalkLog
 from eventwalk.records import FloatArray
+from eventwalk.robot.params import RobotParams
 from eventwalk.sim.simulator import Simulator
 from eventwalk.sim.terrain import Terrain
 from eventwalk.walking.controller import WalkingController
@@ -171,18 +172,23 @@ def run_walk(
     video_path: str | Path | None = None,
     viewer: Any = None,
     height_m: float = 0.0,
+    plant: RobotParams | None = None,
     observers: Sequence[Callable[[Simulator], object]] = (),
 ) -> tuple[WalkResult, WalkLog | None]:
     """Simulate one walk. Returns the result and (with ``keep_log``) the per-cycle log.
 
     ``viewer`` and each of ``observers`` are called with the simulator after every control
     cycle (a live view, a 3-D recording); the video file is closed however the walk ends.
+    ``plant`` is the simulated robot's parameter set when it differs from the one the
+    controller is built with (``cfg.robot``), e.g. a mass the controller is not told.
     :class:`~eventwalk.config.ConfigError` for a seed outside ``[0, 2**63)`` (``None``
     included: a run must be reproducible) and for a walk longer than ``sim.max_time``.
     """
     check_seed(seed)
     cfg.validate()
-    sim = Simulator(cfg.robot, cfg.sim, terrain.boxes, seed=seed)
+    if plant is not None:
+        plant.validate()
+    sim = Simulator(cfg.robot if plant is None else plant, cfg.sim, terrain.boxes, seed=seed)
     ctl = WalkingController(cfg, ground_z=terrain.start_height)
     if ctl.done_time > cfg.sim.max_time:
         raise ConfigError(
