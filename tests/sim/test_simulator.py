@@ -86,6 +86,7 @@ def test_stands_still_for_two_seconds() -> None:
     m, d = sim.model, sim.data
     soles = {m.geom(g).id for s in "lr" for g in sole_geom_names(s)}
     assert d.ncon >= 8
+    assert len(d.contact) == d.ncon  # check() reads d.contact's pairs without a slice
     assert {int(g) for pair in d.contact.geom for g in pair} - soles == {m.geom("ground").id}
     for g in soles:
         bottom = d.geom_xpos[g, 2] - m.geom_size[g, 2]
