@@ -34,9 +34,8 @@ def test_the_mode_has_the_glide_transitions_and_the_height_glide() -> None:
 def test_on_flat_ground_its_figures_are_impact_glides() -> None:
     """Required (issue 10): on flat ground it walks as impact+glide. The only glide there is
     one of 4 ms at the first step's touchdown, in which this mode lowers the foot without the
-    fixed body share: distance to 0.05 mm, ZMP RMS to 0.1 mm (measured after main's glide
-    deadband: 0.02 and 0.04 mm), pitch and roll to 0.001 deg, the steps' events in kind and
-    to 2 ms in time."""
+    fixed body share: distance and ZMP RMS to 0.02 mm (measured: 5 and 10 um), pitch and
+    roll to 0.001 deg, the steps' events in kind and to 2 ms in time (measured: equal)."""
     res = {}
     for mode in ("impact+glide", "impact+glide+height"):
         result, _ = run_walk(RunConfig(mode=mode, gait=SHORT), flat(), keep_log=True)
@@ -47,18 +46,13 @@ def test_on_flat_ground_its_figures_are_impact_glides() -> None:
     for ea, eb in zip(a["events"], b["events"], strict=True):
         assert abs(ea["t_s"] - eb["t_s"]) <= 2e-3 and abs(ea["glide_s"] - eb["glide_s"]) <= 2e-3
     assert a["steps_completed"] == b["steps_completed"]
-    assert b["distance_m"] == pytest.approx(a["distance_m"], abs=5e-5)
+    assert b["distance_m"] == pytest.approx(a["distance_m"], abs=2e-5)
     for k in ("max_abs_pitch_deg", "max_abs_roll_deg"):
         assert b[k] == pytest.approx(a[k], abs=1e-3)
     for k in ("zmp_rms_x_m", "zmp_rms_y_m"):
-        assert b[k] == pytest.approx(a[k], abs=1e-4)
+        assert b[k] == pytest.approx(a[k], abs=2e-5)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="since main's glide deadband (merged last) the body ends 2.7 cm below the nominal "
-    "height above the new ground at the end of this 5-step walk (before: within 1 cm); open",
-)
 def test_a_deep_drop_lowers_the_body_and_returns_it() -> None:
     """A 10 cm drop (the paper's mode falls beyond 8.7): the body sinks into the glide and is
     back at the nominal height above the new ground two steps later."""
@@ -71,5 +65,5 @@ def test_a_deep_drop_lowers_the_body_and_returns_it() -> None:
     z = log.column("cog_ref_z")
     glide = [i for i, p in enumerate(log.phases) if p == PhaseName.GLIDE]
     sunk = z[glide[0]] - min(z[i] for i in glide)
-    assert sunk > 0.02
+    assert sunk > 0.04
     assert abs(z[-1] - (z[0] - 0.10)) < 0.01  # nominal above the new ground at the end
