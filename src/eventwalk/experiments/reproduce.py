@@ -1,4 +1,4 @@
-"""``eventwalk reproduce``: the paper's results (Table 1, Figs 8-11, a video) from real runs.
+"""``eventwalk reproduce``: the paper's results (Table 1, Figs 8-11, videos) from real runs.
 
 :func:`reproduce` runs, on one executor (local process pool or Ray):
 
@@ -8,7 +8,8 @@
 2. the height sweep of every mode (:func:`~eventwalk.experiments.sweep.sweep_modes`,
    results store ``DIR/sweeps.sqlite``: a rerun, or an interrupted run started again,
    computes only what is missing);
-3. a video of ``impact+glide`` at the largest height it survives;
+3. a video of ``impact+glide`` and of ``impact+glide+height`` at the largest height each
+   survives;
 
 and writes Table 1 (Markdown and JSON), the figures and ``DIR/report.md`` with the command
 that made each piece, the version and the wall time. A mode whose runs raise (a controller
@@ -75,12 +76,14 @@ FULL_STOP = 0.20
 """The full protocol's sweeps stop at 20 cm (issue 10's goal for ``impact+glide+height``)."""
 FIG9_HEIGHTS = (0.03, 0.07)
 FIG8_HEIGHT = 0.03
-VIDEO_MODE = "impact+glide"
+VIDEO_MODES = ("impact+glide", "impact+glide+height")
+"""A video of each of these modes at the largest height it survives (the paper's deepest mode,
+and issue 10's)."""
 STORE_FILE = "sweeps.sqlite"
 REPORT_FILES = (
     "table1.md", "table1.json", "sweep_pitch.png", "sweeps.json", "fig9_pitch_platform.png",
     "fig11_pitch_obstacle.png", "fig8_glide_topview.png", "report.md", "summary.json",
-    "video_impact_glide.mp4",
+    "video_impact_glide.mp4", "video_impact_glide_height.mp4",
 )
 """The files :func:`reproduce` writes into its folder (besides :data:`STORE_FILE`)."""
 
@@ -210,8 +213,13 @@ def _note_walk(progress: ModeProgress | None, spec: RunSpec, run: LoggedRun) -> 
     progress.note(f"walk {spec.label}: {what}")
 
 
+def video_file(mode: str) -> str:
+    """The video's file name of ``mode``: ``video_impact_glide_height.mp4``."""
+    return "video_" + mode.replace("+", "_") + ".mp4"
+
+
 class _VideoJob(threading.Thread):
-    """The video walk of ``impact+glide`` at its largest height, in a thread of this process.
+    """The video walk of ``mode`` at its largest height, in a thread of this process.
 
     It runs while the other modes' sweeps keep the workers busy (the main thread only waits
     for their results), so rendering costs little extra wall time. Never raises: what went
@@ -220,6 +228,7 @@ class _VideoJob(threading.Thread):
 
     def __init__(
         self,
+        mode: str,
         s: ReproduceSettings,
         out: Path,
         base: RunConfig,
@@ -227,10 +236,10 @@ class _VideoJob(threading.Thread):
         errors: Mapping[str, str],
         progress: ModeProgress | None,
     ) -> None:
-        super().__init__(name="eventwalk-video", daemon=True)
-        self.s, self.out, self.base, self.progress = s, out, base, progress
-        self.height = sweeps[VIDEO_MODE].max_height_m if VIDEO_MODE in sweeps else None
-        self.error = errors.get(VIDEO_MODE)
+        super().__init__(name=f"eventwalk-video-{mode}", daemon=True)
+        self.mode, self.s, self.out, self.base, self.progress = mode, s, out, base, progress
+        self.height = sweeps[mode].max_height_m if mode in sweeps else None
+        self.error = errors.get(mode)
         self.text = "Not made."
         self.files: list[str] = []
         self.alone: list[str] = []
@@ -245,18 +254,18 @@ class _VideoJob(threading.Thread):
         self.wall_time_s = time.perf_counter() - t0
 
     def _make(self) -> None:
-        s, out, vh = self.s, self.out, self.height
+        s, out, vh, mode = self.s, self.out, self.height, self.mode
         if not s.video:
             self.text = "Not made (video disabled)."
             return
         if self.error is not None:
-            self.text = f"Not made: the {VIDEO_MODE} sweep failed ({self.error})."
+            self.text = f"Not made: the {mode} sweep failed ({self.error})."
             return
         if vh is None:
-            self.text = f"Not made: {VIDEO_MODE} survives no height of the sweep."
+            self.text = f"Not made: {mode} survives no height of the sweep."
             return
-        vpath = out / "video_impact_glide.mp4"
-        vspec = RunSpec("platform", VIDEO_MODE, vh, s.seed, str(vpath))
+        vpath = out / video_file(mode)
+        vspec = RunSpec("platform", mode, vh, s.seed, str(vpath))
         wc = sections.walk_command(vspec, self.base, vpath, "--video")
         if wc is not None:
             self.alone.append(wc)
@@ -270,7 +279,7 @@ class _VideoJob(threading.Thread):
                          f"The walk itself: {sections.run_line(vrun)}.")
         else:
             self.files.append(vpath.name)
-            self.text = (f"{VIDEO_MODE} at {fmt_cm(vh)} cm, the largest height it survives in "
+            self.text = (f"{mode} at {fmt_cm(vh)} cm, the largest height it survives in "
                          f"this sweep: {sections.run_line(vrun)}.")
 
 
@@ -317,24 +326,27 @@ def reproduce(
             runs, seeded = _run_logged(specs, executor, base, progress, store)
             t_fig_runs = time.perf_counter() - t0
             t0 = time.perf_counter()
-            # impact+glide first: its largest height is the video's, and the video walk
-            # then runs in a thread of this process beside the other two sweeps
-            order = [VIDEO_MODE] + [m for m in MODES if m != VIDEO_MODE]
+            # the video modes first: their largest heights are the videos', and the video
+            # walks then run in threads of this process beside the other sweeps
+            first = [m for m in VIDEO_MODES if m in MODES]
             sweeps, errors = sweep_modes(
-                order[:1], 0.0, s.sweep_increment, s.sweep_stop, run_fn=run_fn, key_fn=key_fn,
+                first, 0.0, s.sweep_increment, s.sweep_stop, run_fn=run_fn, key_fn=key_fn,
                 executor=executor, store=store, progress=progress, keep_going=True,
             )
-            video = _VideoJob(s, out, base, sweeps, errors, progress)
-            video.start()
+            videos = [_VideoJob(m, s, out, base, sweeps, errors, progress) for m in first]
+            for v in videos:
+                v.start()
             more, more_errors = sweep_modes(
-                order[1:], 0.0, s.sweep_increment, s.sweep_stop, run_fn=run_fn, key_fn=key_fn,
-                executor=executor, store=store, progress=progress, keep_going=True,
+                [m for m in MODES if m not in first], 0.0, s.sweep_increment, s.sweep_stop,
+                run_fn=run_fn, key_fn=key_fn, executor=executor, store=store,
+                progress=progress, keep_going=True,
             )
             sweeps.update(more)
             errors.update(more_errors)
             t_sweeps = time.perf_counter() - t0
             n_rows = len(store)
-            video.join()
+            for v in videos:
+                v.join()
     finally:
         executor.close()
     sweeps = {m: sweeps[m] for m in MODES if m in sweeps}
@@ -350,8 +362,10 @@ def reproduce(
     files += [out / "table1.md", out / "table1.json", out / "sweep_pitch.png",
               out / "sweeps.json", db_path]
 
-    video_text, video_files, video_alone, t_video = (
-        video.text, video.files, video.alone, video.wall_time_s)
+    video_text = "\n\n".join(v.text for v in videos)
+    video_files = [f for v in videos for f in v.files]
+    video_alone = [c for v in videos for c in v.alone]
+    t_video = max((v.wall_time_s for v in videos), default=0.0)
     files += [out / f for f in video_files]
 
     # the figures
@@ -458,7 +472,8 @@ def reproduce(
     (out / "summary.json").write_text(json.dumps({
         "version": code_version(), "command": cmd, "quick": s.quick,
         "wall_time_s": wall, "table1": table, "errors": errors,
-        "video": video_files[0] if video_files else None, "video_note": video_text,
+        "video": video_files[0] if video_files else None, "videos": video_files,
+        "video_note": video_text,
         "glide_cycles_fig8": fig8.glide_cycles,
         "obstacle_survivors": survivors,
     }, indent=2) + "\n")
