@@ -19,7 +19,7 @@ import sys
 import threading
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import Any, NoReturn, TypeVar
 
 from eventwalk.cli_paths import (
     check_model_paths,
@@ -30,6 +30,8 @@ from eventwalk.cli_paths import (
 from eventwalk.config import MODES, ConfigError, GaitConfig, RunConfig
 from eventwalk.config_command import add_config_command, cmd_config
 from eventwalk.config_file import add_config_argument, config_of_args
+
+T = TypeVar("T")
 
 # config field -> the flag that sets it, so errors name what the user typed
 FLAG_OF_FIELD = {
@@ -224,6 +226,47 @@ def _open_store(flag: str, db: Path, warn: Callable[[str], None]) -> Any:
         return RunStore(db, on_warning=warn)
     except StoreError as e:
         raise UsageError(f"{flag} {e}") from None
+
+
+def _run_on_store(
+    db: Path,
+    pool: tuple[str, int | None],
+    address: str | None,
+    progress: Any,
+    work: Callable[[Any, Any], T],
+) -> tuple[T, int] | int:
+    """``work(executor, store)`` on the ``--db`` store and a new executor, the way every
+    stored command runs: ``(its result, the executor's worker count)``, or the exit code
+    after Ctrl-C or SIGTERM (the finished runs stay in the store). A run that raises is
+    :class:`RunFailed`, a bad setting :class:`UsageError`."""
+    from eventwalk.experiments.executors import make_executor
+
+    store = _open_store("--db", db, progress.warn)
+    try:
+        executor = make_executor(pool[0], pool[1], address)
+    except ConfigError as e:
+        store.close()
+        raise UsageError(str(e)) from None
+    try:
+        with store:
+            return work(executor, store), executor.workers
+    except KeyboardInterrupt as e:
+        progress.finish()
+        what = "terminated (SIGTERM)" if isinstance(e, Terminated) else "interrupted"
+        print(f"eventwalk: {what}; the finished runs are stored in {db} (a rerun "
+              "resumes)", file=sys.stderr)
+        return EXIT_SIGTERM if isinstance(e, Terminated) else EXIT_SIGINT
+    except ConfigError as e:
+        progress.finish()
+        raise UsageError(str(e)) from None
+    except Exception as e:
+        progress.finish()
+        from eventwalk.experiments.scenarios import one_line
+
+        raise RunFailed(f"a run failed: {one_line(e)} (finished runs are stored in {db}; a "
+                        "rerun resumes)") from None
+    finally:
+        executor.close()
 
 
 # -- commands ------------------------------------------------------------------------------
@@ -423,7 +466,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     db = args.db if args.db is not None else args.out / "sweeps.sqlite"
     check_sweep_paths(args, db)
 
-    from eventwalk.experiments.executors import make_executor
     from eventwalk.experiments.progress import SweepProgressPrinter, sweep_summary
     from eventwalk.experiments.scenarios import PLATFORM_CONFIG, platform_jobs
     from eventwalk.experiments.sweep import sweep_modes
@@ -434,36 +476,15 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         base = paper_config(base)
     base = fit_max_time(base)
     progress = SweepProgressPrinter(sys.stderr)
-    store = _open_store("--db", db, progress.warn)
-    try:
-        executor = make_executor(executor_name, workers, args.address)
-    except ConfigError as e:
-        store.close()
-        raise UsageError(str(e)) from None
     run_fn, key_fn = platform_jobs(base, args.seed)
-    try:
-        with store:
-            results, _ = sweep_modes(
-                modes, args.start, args.increment, args.stop, run_fn=run_fn, key_fn=key_fn,
-                executor=executor, store=store, progress=progress,
-            )
-    except KeyboardInterrupt as e:
-        progress.finish()
-        what = "terminated (SIGTERM)" if isinstance(e, Terminated) else "interrupted"
-        print(f"eventwalk: {what}; the finished runs are stored in {db} (a rerun "
-              "resumes)", file=sys.stderr)
-        return EXIT_SIGTERM if isinstance(e, Terminated) else EXIT_SIGINT
-    except ConfigError as e:
-        progress.finish()
-        raise UsageError(str(e)) from None
-    except Exception as e:
-        progress.finish()
-        from eventwalk.experiments.scenarios import one_line
-
-        raise RunFailed(f"a run failed: {one_line(e)} (finished runs are stored in {db}; a "
-                        "rerun resumes)") from None
-    finally:
-        executor.close()
+    got = _run_on_store(db, (executor_name, workers), args.address, progress,
+                        lambda executor, store: sweep_modes(
+                            modes, args.start, args.increment, args.stop, run_fn=run_fn,
+                            key_fn=key_fn, executor=executor, store=store, progress=progress,
+                        )[0])
+    if isinstance(got, int):
+        return got
+    results, _ = got
     if args.json is not None:
         out = (results[modes[0]].to_dict() if args.mode != "all"
                else {"modes": {m: r.to_dict() for m, r in results.items()}})
@@ -623,45 +644,24 @@ def cmd_bench(args: argparse.Namespace) -> int:
     db = args.db if args.db is not None else args.out / "bench.sqlite"
     check_sweep_paths(args, db)  # the same --out, --db and --json as the sweep's
 
-    from eventwalk.experiments.executors import make_executor
     from eventwalk.experiments.progress import SweepProgressPrinter
 
     progress = SweepProgressPrinter(sys.stderr)
-    store = _open_store("--db", db, progress.warn)
-    try:
-        executor = make_executor(executor_name, workers, args.address)
-    except ConfigError as e:
-        store.close()
-        raise UsageError(str(e)) from None
     t0 = time.perf_counter()
-    try:
-        with store:
-            runs = run_bench(families, args.courses, modes, args.seed, paper=args.paper,
-                             executor=executor, store=store, progress=progress)
-    except KeyboardInterrupt as e:
-        progress.finish()
-        what = "terminated (SIGTERM)" if isinstance(e, Terminated) else "interrupted"
-        print(f"eventwalk: {what}; the finished runs are stored in {db} (a rerun "
-              "resumes)", file=sys.stderr)
-        return EXIT_SIGTERM if isinstance(e, Terminated) else EXIT_SIGINT
-    except ConfigError as e:
-        progress.finish()
-        raise UsageError(str(e)) from None
-    except Exception as e:
-        progress.finish()
-        from eventwalk.experiments.scenarios import one_line
-
-        raise RunFailed(f"a run failed: {one_line(e)} (finished runs are stored in {db}; a "
-                        "rerun resumes)") from None
-    finally:
-        executor.close()
+    got = _run_on_store(db, (executor_name, workers), args.address, progress,
+                        lambda executor, store: run_bench(
+                            families, args.courses, modes, args.seed, paper=args.paper,
+                            executor=executor, store=store, progress=progress))
+    if isinstance(got, int):
+        return got
+    runs, n_workers = got
     progress.finish()
     wall = time.perf_counter() - t0
     from eventwalk.experiments.bench_report import write_outputs
 
     command = " ".join(["eventwalk", "bench", "--family", *families, "--courses",
                         str(args.courses), "--mode", *modes, "--seed", str(args.seed),
-                        "--workers", str(executor.workers)] + (["--paper"] if args.paper else []))
+                        "--workers", str(n_workers)] + (["--paper"] if args.paper else []))
     doc = write_outputs(runs, args.out, wall, command)
     if args.json is not None:
         args.json.write_text(json.dumps(doc, indent=2) + "\n")
