@@ -1,4 +1,5 @@
-"""Fake run functions for the sweep and executor tests (top-level, so they pickle).
+"""Fake run functions for the sweep and executor tests (top-level, so they pickle), and a
+probe of a store another process writes.
 
 Imported by module name (``sweep_fakes``) in spawned worker processes: pytest puts this
 directory on ``sys.path`` and ``spawn`` passes ``sys.path`` to its children.
@@ -7,6 +8,8 @@ directory on ``sys.path`` and ``spawn`` passes ``sys.path`` to its children.
 from __future__ import annotations
 
 import os
+import sqlite3
+import subprocess
 import time
 from pathlib import Path
 from typing import Any
@@ -132,3 +135,27 @@ def drive_cli(argv: list[str]) -> int:
     scenarios.platform_run_fn = run_fn  # type: ignore[assignment]
     reproduce.logged_run = fake_logged_run  # type: ignore[assignment]
     return cli.main(argv)
+
+
+def stored_rows(db: Path) -> tuple[int, int]:
+    """``(rows, distinct keys)`` of a results store another process is writing (0, 0 before
+    it exists or has its table)."""
+    if not db.exists():
+        return 0, 0
+    con = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5)
+    try:
+        return con.execute("SELECT COUNT(*), COUNT(DISTINCT key) FROM runs").fetchone()
+    except sqlite3.OperationalError:  # table not created yet
+        return 0, 0
+    finally:
+        con.close()
+
+
+def wait_for_a_row(proc: subprocess.Popen[Any], db: Path, seconds: float, poll: float) -> None:
+    """Wait until ``proc`` has stored its first run in ``db``; fail if it ends before or
+    stores none within ``seconds``."""
+    deadline = time.monotonic() + seconds
+    while stored_rows(db)[0] < 1:
+        assert proc.poll() is None, f"the process ended before it stored a run: {proc.args}"
+        assert time.monotonic() < deadline, f"no run stored within {seconds:g} s"
+        time.sleep(poll)

@@ -9,14 +9,13 @@ from __future__ import annotations
 import json
 import os
 import signal
-import sqlite3
 import subprocess
 import sys
-import time
 from pathlib import Path
 from typing import Any
 
 import pytest
+from sweep_fakes import stored_rows, wait_for_a_row
 
 from eventwalk import cli
 from eventwalk.experiments.bench import BenchItem, BenchRuns, bench_run, run_bench
@@ -64,16 +63,6 @@ def test_export_and_walk_replay_the_course(
         assert walk[k] == ref[k], k
 
 
-def _rows(db: Path) -> tuple[int, int]:
-    if not db.exists():
-        return 0, 0
-    con = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5)
-    try:
-        return con.execute("SELECT COUNT(*), COUNT(DISTINCT key) FROM runs").fetchone()
-    except sqlite3.OperationalError:
-        return 0, 0
-    finally:
-        con.close()
 
 
 def test_killed_bench_resumes(reference: BenchRuns, tmp_path: Path) -> None:
@@ -84,20 +73,16 @@ def test_killed_bench_resumes(reference: BenchRuns, tmp_path: Path) -> None:
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             start_new_session=True)
     try:
-        deadline = time.monotonic() + 90
-        while _rows(db)[0] < 1:
-            assert proc.poll() is None, "the benchmark ended before it was killed"
-            assert time.monotonic() < deadline, "no run stored within 90 s"
-            time.sleep(0.02)
+        wait_for_a_row(proc, db, 90, 0.02)
         os.killpg(proc.pid, signal.SIGKILL)
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
-    assert proc.returncode == -signal.SIGKILL and _rows(db)[0] == 1
+    assert proc.returncode == -signal.SIGKILL and stored_rows(db)[0] == 1
     done = subprocess.run(argv, capture_output=True, text=True, timeout=120, check=True)
     assert "1 runs computed, 1 from the store" in done.stdout
-    assert _rows(db) == (COURSES, COURSES)
+    assert stored_rows(db) == (COURSES, COURSES)
     doc = json.loads(js.read_text())
     s = doc["families"][FAMILY][MODE]
     ok = sum(r["success"] for r in reference.results)

@@ -11,7 +11,6 @@ import json
 import math
 import os
 import signal
-import sqlite3
 import subprocess
 import sys
 import textwrap
@@ -20,6 +19,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from sweep_fakes import stored_rows, wait_for_a_row
 
 import eventwalk
 from eventwalk.config import RunConfig
@@ -52,7 +52,6 @@ SHORT_SRC = (
     "stand_time=0.2))"
 )
 SHORT: RunConfig = eval(SHORT_SRC)  # the same expression runs in the subprocess below
-
 
 # -- the protocol (no simulation) -----------------------------------------------------------
 
@@ -172,16 +171,6 @@ print(json.dumps(res.to_dict()))
 """
 
 
-def _rows(db: Path) -> tuple[int, int]:
-    if not db.exists():
-        return 0, 0
-    con = sqlite3.connect(f"file:{db}?mode=ro", uri=True, timeout=5)
-    try:
-        return con.execute("SELECT COUNT(*), COUNT(DISTINCT key) FROM runs").fetchone()
-    except sqlite3.OperationalError:  # table not created yet
-        return 0, 0
-    finally:
-        con.close()
 
 
 def test_killed_real_sweep_resumes(reference: tuple[SweepResult, Path], tmp_path: Path) -> None:
@@ -193,18 +182,14 @@ def test_killed_real_sweep_resumes(reference: tuple[SweepResult, Path], tmp_path
     proc = subprocess.Popen([sys.executable, str(script)], stdout=subprocess.PIPE,
                             start_new_session=True)
     try:
-        deadline = time.monotonic() + 60
-        while _rows(db)[0] < 1:
-            assert proc.poll() is None, "the sweep ended before it was killed"
-            assert time.monotonic() < deadline, "no run stored within 60 s"
-            time.sleep(0.02)
+        wait_for_a_row(proc, db, 60, 0.02)
         os.killpg(proc.pid, signal.SIGKILL)
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
     assert proc.returncode == -signal.SIGKILL
-    killed_at, _ = _rows(db)
+    killed_at, _ = stored_rows(db)
     assert 1 <= killed_at < len(ref.runs)  # midway
     done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True,
                           timeout=120, check=True)
@@ -214,7 +199,7 @@ def test_killed_real_sweep_resumes(reference: tuple[SweepResult, Path], tmp_path
     assert res["runs"] == ref.runs  # bit-identical: runs are deterministic
     assert res["n_cached"] == killed_at
     assert res["n_computed"] == len(ref.runs) - killed_at
-    assert _rows(db) == (len(ref.runs), len(ref.runs))  # no duplicates
+    assert stored_rows(db) == (len(ref.runs), len(ref.runs))  # no duplicates
 
 
 def test_ray_equals_local(reference: tuple[SweepResult, Path]) -> None:
@@ -243,7 +228,7 @@ def test_ctrl_c_of_the_cli_keeps_the_finished_runs(tmp_path: Path) -> None:
     )
     try:
         deadline = time.monotonic() + 90
-        while _rows(db)[0] < 1:
+        while stored_rows(db)[0] < 1:
             assert proc.poll() is None, proc.communicate()[1]
             assert time.monotonic() < deadline, "no run stored within 90 s"
             time.sleep(0.05)
@@ -255,7 +240,7 @@ def test_ctrl_c_of_the_cli_keeps_the_finished_runs(tmp_path: Path) -> None:
             proc.wait()
     assert proc.returncode == 130, err
     assert err.strip().splitlines()[-1].startswith("eventwalk: interrupted; the finished runs")
-    rows, distinct = _rows(db)
+    rows, distinct = stored_rows(db)
     assert 1 <= rows == distinct < 7
     for _ in range(100):  # the pool's workers are gone too
         try:
