@@ -57,7 +57,7 @@ from eventwalk.robot.model import (
 )
 from eventwalk.robot.params import JOINT_NAMES, N_JOINTS, RobotParams
 from eventwalk.sim.scene import compile_scene
-from eventwalk.sim.terrain_types import Box
+from eventwalk.sim.terrain_types import Box, surface_height_at
 from eventwalk.types import SIDES, FloatArray
 
 MAX_TILT_DEG = 45.0
@@ -120,15 +120,6 @@ def mat_to_rpy(mat: ArrayLike) -> FloatArray:
     roll = math.atan2(r21, r22)
     yaw = math.atan2(r10, r00)
     return np.array([roll, pitch, yaw])
-
-
-def surface_height_at(boxes: Sequence[Box], x: float, y: float) -> float:
-    """The highest terrain surface at ``(x, y)`` (ground plane 0) [m]."""
-    top = 0.0
-    for b in boxes:
-        if b.covers(x, y):
-            top = max(top, b.max[2])
-    return top
 
 
 class Simulator:

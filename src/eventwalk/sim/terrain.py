@@ -56,7 +56,7 @@ from eventwalk.config import ConfigError, GaitConfig
 from eventwalk.paths import read_bounded
 from eventwalk.robot.params import RobotParams
 from eventwalk.sim.course_table import CourseTable, parse_course_table
-from eventwalk.sim.terrain_types import Box
+from eventwalk.sim.terrain_types import Box, surface_height_at
 
 _ROBOT = RobotParams()
 SOLE_BACK: float = _ROBOT.heel_back
@@ -109,14 +109,6 @@ class TerrainError(ConfigError):
     """
 
 
-def _surface(boxes: tuple[Box, ...], x: float, y: float) -> float:
-    top = 0.0
-    for b in boxes:
-        if b.covers(x, y):
-            top = max(top, float(b.max[2]))
-    return top
-
-
 @dataclass(frozen=True)
 class Terrain:
     """The ground plane ``z = 0`` plus axis-aligned boxes."""
@@ -130,11 +122,11 @@ class Terrain:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "boxes", tuple(self.boxes))
-        object.__setattr__(self, "start_height", _surface(self.boxes, 0.0, 0.0))
+        object.__setattr__(self, "start_height", surface_height_at(self.boxes, 0.0, 0.0))
 
     def surface_height(self, x: float, y: float) -> float:
         """The highest surface at ``(x, y)`` (the ground plane is 0) [m]."""
-        return _surface(self.boxes, x, y)
+        return surface_height_at(self.boxes, x, y)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -308,7 +300,7 @@ def check_start_pose(boxes: tuple[Box, ...], head: str = "terrain") -> None:
     """:class:`TerrainError` naming the box (1-based) that rises into the robot's start
     pose (the legs and feet above :data:`START_FOOTPRINT`), floats above the ground under
     it, or leaves a sole without ground at the start height."""
-    start = _surface(boxes, 0.0, 0.0)
+    start = surface_height_at(boxes, 0.0, 0.0)
     top = start + START_HEIGHT_ABOVE_GROUND
     (x0, x1), (y0, y1) = START_FOOTPRINT
     where = f"x in [{x0:g}, {x1:g}], y in [{y0:g}, {y1:g}]"
@@ -328,7 +320,7 @@ def check_start_pose(boxes: tuple[Box, ...], head: str = "terrain") -> None:
     for side, y in (("left", START_FOOT_Y), ("right", -START_FOOT_Y)):
         for cx in (x0, x1):
             for cy in (y - 0.5 * _ROBOT.sole_width, y + 0.5 * _ROBOT.sole_width):
-                z = _surface(boxes, cx, cy)
+                z = surface_height_at(boxes, cx, cy)
                 if abs(z - start) > _EPS:
                     raise TerrainError(
                         f"{head}: the {side} sole at the start has ground at z = {z:g} under "

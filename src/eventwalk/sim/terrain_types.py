@@ -86,3 +86,12 @@ class Box:
     def top(self) -> float:
         """Height of the top face [m]."""
         return self.max[2]
+
+
+def surface_height_at(boxes: Sequence[Box], x: float, y: float) -> float:
+    """The highest terrain surface at ``(x, y)`` (the ground plane is 0) [m]."""
+    top = 0.0
+    for b in boxes:
+        if b.covers(x, y):
+            top = max(top, float(b.max[2]))
+    return top
