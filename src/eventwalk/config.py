@@ -264,6 +264,38 @@ class EventConfig:
     """Share of the robot's weight the foot must carry for the test."""
     partial_margin: Annotated[float, Range(0.0, 0.05, "m")] = 0.015
     """The ZMP is kept this far inside the supported part of the sole [m]."""
+    capture_step: bool = True
+    """Beyond the paper: in the SSP the running step's foothold (and every later one) moves
+    with the measured divergent component of the CoM beyond ``capture_deadband`` (eqs.
+    C1-C3, phases/capture_step.py); event-based modes only."""
+    capture_deadband: Annotated[float, Range(0.0, 0.2, "m")] = 0.02
+    """DCM error that moves no foothold [m] (above the error of undisturbed walking)."""
+    capture_speed: Annotated[float, Range(0.0, 5.0, "m/s")] = 0.5
+    """Speed limit of that motion [m/s]."""
+    capture_max_x: Annotated[float, Range(0.0, 0.3, "m")] = 0.15
+    """Largest foothold shift along the walk per step [m]."""
+    capture_max_y: Annotated[float, Range(0.0, 0.3, "m")] = 0.08
+    """Largest sideways foothold shift per step [m]."""
+    capture_min_width: Annotated[float, Range(0.0, 0.3, "m")] = 0.14
+    """Sideways distance the swing foot's foothold keeps from the stance foot [m]."""
+    capture_until: Annotated[float, Range(0.0, 1.0)] = 0.7
+    """Share of the SSP after which the foothold is no longer moved."""
+    capture_zmp_error: Annotated[float, Range(0.0, 0.2, "m")] = 0.03
+    """Measured ZMP behind the commanded one, against the DCM error, beyond which the foot
+    counts as unable to stop the CoG [m] (eq. C4)."""
+    capture_zmp_time: Annotated[float, Range(0.0, 0.5, "s")] = 0.03
+    """How long that must last before the foothold moves [s]."""
+    capture_settle: Annotated[float, Range(0.0, 0.5, "s")] = 0.05
+    """Time into the SSP at which the CoM error's measurement starts (``e_0``) [s]: the
+    estimate settles on the new stance foot."""
+    capture_filter: Annotated[float, Range(0.001, 1.0, "s")] = 0.02
+    """Time constant of the CoM error's rate filter [s]; the foothold moves from
+    ``capture_settle + capture_filter`` into the SSP."""
+    capture_replan: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
+    """Foothold motion after which the CoG is replanned [m]."""
+    capture_anchor: Annotated[float, Range(0.0, 1.0)] = 0.0
+    """Share of the measured CoM error (position and rate) by which such a replan starts
+    from the estimated state instead of the commanded one (0: the commanded)."""
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` unless every field is in its range."""

@@ -21,6 +21,7 @@ import dataclasses
 from eventwalk.config import RunConfig
 
 BEYOND_PAPER: tuple[str, ...] = (
+    "events.capture_step",
     "events.partial_foothold",
     "events.glide_deadband",
 )

@@ -26,6 +26,8 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, NamedTuple
 
+import numpy as np
+
 from eventwalk.config import RunConfig
 from eventwalk.planning.leg_reach import LegMargins
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
@@ -114,12 +116,17 @@ class PhaseFeedback(NamedTuple):
             :mod:`eventwalk.control.foot_support`), usually none.
         margins: the legs' vertical margins of the glide's command (swing reach, stance
             room; ``impact+glide+height`` only, else ``None``).
+        com_error: the estimated whole-body CoM less the command's (x, y) [m] (``None``
+            before the first cycle; the capture step's input).
+        zmp_error: the measured ZMP less the commanded one (x, y) [m] (``None``: no ZMP).
     """
 
     feet_measured: dict[Side, Vec3]
     swing_offset: dict[Side, float]
     support: tuple[tuple[Side, FootSupport], ...] = ()
     margins: LegMargins | None = None
+    com_error: tuple[float, float] | None = None
+    zmp_error: tuple[float, float] | None = None
 
 
 NO_FEEDBACK = PhaseFeedback({}, {s: 0.0 for s in SIDES})
@@ -159,8 +166,11 @@ class PhaseContext:
         share = self.cfg.events.liftoff_ignore
         return self.t >= cur.t0 + share * (cur.t1 - cur.t0)
 
-    def replan_from_last(self) -> None:
-        """Replan the CoG from the state commanded in the previous cycle (continuity).
+    def replan_from_last(
+        self, dp: tuple[float, float] = (0.0, 0.0), dv: tuple[float, float] = (0.0, 0.0)
+    ) -> None:
+        """Replan the CoG from the state commanded in the previous cycle (continuity), moved
+        by ``dp``, ``dv`` (x, y; the capture step's share of the measured error).
 
         That state is one control cycle old: it is carried forward to ``t`` (otherwise the
         new plan starts at ``t`` where the old one was at ``t - dt``, a one-cycle stop of the
@@ -172,6 +182,9 @@ class PhaseContext:
         dt = self.cfg.sim.control_dt
         p = last.cog_pos[:2] + dt * last.cog_vel[:2] + (0.5 * dt * dt) * last.cog_acc[:2]
         v = last.cog_vel[:2] + dt * last.cog_acc[:2]
+        if dp != (0.0, 0.0) or dv != (0.0, 0.0):
+            p = p + np.asarray(dp)
+            v = v + np.asarray(dv)
         self.pattern.replan(self.t, p, v, last.cog_acc[:2])
 
 

@@ -32,6 +32,7 @@ from eventwalk.phases.base import (
     StepEvent,
     StepInfo,
 )
+from eventwalk.phases.capture_step import CaptureStep
 from eventwalk.phases.dsp import DSP
 from eventwalk.phases.glide import Glide
 from eventwalk.phases.glide_height import HeightGlide
@@ -76,6 +77,11 @@ class PhaseMachine:
             if ev.partial_foothold and cfg.impact_enabled else None
         )
         """Beyond the paper: the ZMP kept on a partial foothold (event-based modes)."""
+        self.capture: CaptureStep | None = (
+            CaptureStep(ev, cfg.gait.cog_height, cfg.sim.control_dt)
+            if ev.capture_step and cfg.impact_enabled else None
+        )
+        """Beyond the paper: footholds moved with the measured DCM (event-based modes)."""
         self.ctx = PhaseContext(cfg=cfg, pattern=pattern)
         self.current: Phase = self.phases[PhaseName.DSP]
         self.pending: list[StepInfo] = []
@@ -117,6 +123,8 @@ class PhaseMachine:
             self.current.enter(ctx, sample)
             sample = self.pattern.sample(t)
         if self.partial is not None and self.partial.apply(ctx, self.current.name):
+            sample = self.pattern.sample(t)
+        if self.capture is not None and self.capture.apply(ctx, self.current.name):
             sample = self.pattern.sample(t)
         cmd = self.current.command(ctx, sample)
         if folded:

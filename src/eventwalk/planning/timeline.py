@@ -49,6 +49,7 @@ from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps, ot
 from eventwalk.planning.load import support_share_left
 from eventwalk.planning.support_limits import SupportLimit, clamp_zmp
 from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory, swing_trajectory
+from eventwalk.planning.swing_retarget import MIN_REST, retarget_swing
 from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
 from eventwalk.types import LEFT, RIGHT, FloatArray, Side
 
@@ -457,6 +458,29 @@ class Timeline:
             q[2] = p[2]
             self.footsteps[j] = self.footsteps[j].with_pos(q)
         self._assign_geometry()
+
+    def shift_footholds(self, step: int, dxy: ArrayLike, t: float) -> None:
+        """Move foothold ``step`` and every later one by ``dxy = (dx, dy)`` (the capture
+        step, :mod:`~eventwalk.phases.capture_step`); a swing towards foothold ``step``
+        running at ``t`` is re-aimed from its state at ``t``
+        (:func:`~eventwalk.planning.swing_retarget.retarget_swing`), so it does not jump."""
+        d = np.zeros(3)
+        d[:2] = np.asarray(dxy, dtype=np.float64).reshape(2)
+        if not 0 <= step < len(self.footsteps):
+            raise ValueError(f"no step {step}")
+        seg = self.segment_at(t)
+        src: PiecewiseQuintic | None = None
+        t_src = seg.t0
+        if seg.kind == "SSP" and seg.step == step and seg.ramp_t1 - t > MIN_REST:
+            ov = seg.swing_override
+            src, t_src = (ov[1], ov[0]) if ov is not None and t >= ov[0] else (
+                seg.swing_traj, seg.t0)
+        for j in range(step, len(self.footsteps)):
+            self.footsteps[j] = self.footsteps[j].with_pos(self.footsteps[j].pos + d)
+        self._assign_geometry()
+        if src is not None:
+            end = self.footsteps[step].pos[:2]
+            seg.swing_override = (t, retarget_swing(src, t - t_src, end))
 
     def limit_support(self, side: Side, t: float, limit: SupportLimit) -> None:
         """Keep the ZMP planned on foot ``side`` in ``limit`` (eq. S3 of

@@ -219,7 +219,8 @@ class WalkingController:
         self.joint_limit |= sol.limited
         self.limited_joints.update(sol.limited_joints)
         self._feedback = self._phase_feedback(
-            est, lowering, support, self._leg_margins(cmd, targets)
+            est, lowering, support, self._leg_margins(cmd, targets), com.model_com,
+            (float(cmd.zmp[0]), float(cmd.zmp[1])),
         )
         self.telemetry = self._telemetry(cmd, contact, est, offsets, com, sol.limited)
         return CommandRecord(sol.q, qd)
@@ -481,20 +482,27 @@ class WalkingController:
     def _phase_feedback(
         self, est: Estimate, lowering: SwingLowering | None,
         support: tuple[tuple[Side, FootSupport], ...] = (), leg: LegMargins | None = None,
+        model_com: Vec3 | None = None, zmp_ref: tuple[float, float] | None = None,
     ) -> PhaseFeedback:
         """Where the feet are (ground points by the kinematics from the supporting foot),
-        the latest lowering of each foot, the partial footholds and the legs' margins, for
-        the phases of the next cycle."""
+        the latest lowering of each foot, the partial footholds, the legs' margins and the
+        estimated CoM's error against the command's, for the phases of the next cycle."""
         ah = self.robot.ankle_height
         al, ar = est.ankle_left, est.ankle_right
         offset = self._feedback.swing_offset
         if lowering is not None:
             offset = {**offset, lowering.side: lowering.offset}
+        com_error = None if model_com is None else (
+            est.com[0] - model_com[0], est.com[1] - model_com[1])
+        zx, zy = est.zmp
+        zmp_error = None if zmp_ref is None or zx != zx else (zx - zmp_ref[0], zy - zmp_ref[1])
         return PhaseFeedback(
             {LEFT: (al[0], al[1], al[2] - ah), RIGHT: (ar[0], ar[1], ar[2] - ah)},
             offset,
             support,
             leg,
+            com_error,
+            zmp_error,
         )
 
     def _telemetry(

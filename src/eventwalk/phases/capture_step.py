@@ -1,0 +1,133 @@
+"""The capture step: the next foothold follows the measured divergent component (a strategy
+of the machine; beyond the paper, ``EventConfig.capture_step``).
+
+The paper's responses act on the *timing* of a step (eqs. 2-5) and, in the glide, on its
+foothold (eqs. 7-9), both from the *planned* CoG. On ground that tips the robot (a heel or
+a toe on an edge, a tile under part of a sole) the CoG leaves the plan while the feet still
+land on time, and nothing moves the footholds. The capture step closes that loop with the
+linear inverted pendulum's divergent component of motion (DCM, "capture point"),
+``xi = c + c' / omega``, ``omega = sqrt(g / z_c)``:
+
+* the error of the whole-body CoM the controller estimates (encoders, IMU, anchored at the
+  supporting foot) against the CoM of the command (:class:`~eventwalk.phases.base.
+  PhaseFeedback` ``com_error``), ``e = c_est - c_cmd`` (x, y), and its rate ``e'`` through
+  a first-order filter of time constant ``capture_filter`` (C1);
+* the DCM error ``e_xi = e + e' / omega`` (C2);
+* during the SSP, up to ``capture_until`` of it, the foothold of the running step (and every
+  later one) moves by ``d``, integrating the DCM error beyond a deadband ``d_0``:
+  ``d' = K dz(e_xi)``, ``dz(u) = sign(u) max(|u| - d_0, 0)`` per axis (C3), at most
+  ``capture_speed`` fast and at most ``capture_max_x``/``capture_max_y`` per step; sideways
+  the swing foot keeps ``capture_min_width`` from the stance foot;
+* the swing foot is re-aimed in flight (:func:`~eventwalk.planning.swing_retarget.
+  retarget_swing`) and the CoG replanned from the state commanded last (continuity), once
+  the foothold has moved ``capture_replan`` since the last replan.
+
+With ``d_0`` above the error of undisturbed walking the response never fires on flat
+ground (the flat-ground figures are the paper controller's). The integral form drives the
+DCM error back into the deadband whatever the plan's own adaptation: an error the new plan
+absorbs stops the motion, one it does not (a foot that cannot carry the ZMP) moves the
+foot further.
+"""
+
+from __future__ import annotations
+
+import math
+
+from eventwalk.config import EventConfig
+from eventwalk.phases.base import PhaseContext
+from eventwalk.types import GRAVITY, LEFT, PhaseName
+
+
+class CaptureStep:
+    """Moves the running step's foothold with the measured DCM error (module doc)."""
+
+    def __init__(self, ev: EventConfig, cog_height: float, dt: float) -> None:
+        self.ev = ev
+        self.omega = math.sqrt(GRAVITY / cog_height)
+        self.dt = dt
+        self.step = -1
+        self.origin: tuple[float, float] | None = None
+        """The CoM error at the start of the measurement (eq. C1's ``e_0``)."""
+        self.error = (0.0, 0.0)
+        self.rate = (0.0, 0.0)
+        self.shift = [0.0, 0.0]
+        """The running step's foothold shift so far [m] (x, y)."""
+        self.unplanned = 0.0
+        """Foothold motion since the CoG was last replanned [m]."""
+        self.saturated = [0.0, 0.0]
+        """How long the ZMP has lagged the reference against the DCM error [s] (x, y)."""
+
+    def dcm_error(self) -> tuple[float, float]:
+        """Eq. (C2) of the latest error."""
+        e, r = self.error, self.rate
+        return e[0] + r[0] / self.omega, e[1] + r[1] / self.omega
+
+    def _measure(self, e: tuple[float, float]) -> None:
+        """Eq. (C1): the error since ``e_0`` and its rate through a first-order filter."""
+        if self.origin is None:
+            self.origin, self.error, self.rate = e, (0.0, 0.0), (0.0, 0.0)
+            return
+        rel = (e[0] - self.origin[0], e[1] - self.origin[1])
+        a = min(self.dt / self.ev.capture_filter, 1.0)
+        self.rate = (
+            self.rate[0] + a * ((rel[0] - self.error[0]) / self.dt - self.rate[0]),
+            self.rate[1] + a * ((rel[1] - self.error[1]) / self.dt - self.rate[1]),
+        )
+        self.error = rel
+
+    def apply(self, ctx: PhaseContext, phase: PhaseName) -> bool:
+        """In the SSP, measure (eq. C1) and move the foothold (eq. C3). ``True`` if the
+        pattern changed."""
+        cur = ctx.current
+        e = ctx.feedback.com_error
+        if phase != PhaseName.SSP or cur is None or e is None or ctx.last is None:
+            return False
+        ev = self.ev
+        if cur.step != self.step:
+            self.step, self.shift, self.unplanned, self.origin = cur.step, [0.0, 0.0], 0.0, None
+            self.saturated = [0.0, 0.0]
+        t_in = ctx.t - cur.t0
+        if t_in < ev.capture_settle or ctx.t > cur.t0 + ev.capture_until * (cur.t1 - cur.t0):
+            return False
+        self._measure(e)
+        if t_in < ev.capture_settle + ev.capture_filter:
+            return False
+        xi = self.dcm_error()
+        z_err = ctx.feedback.zmp_error or (0.0, 0.0)
+        for i in (0, 1):  # eq. (C4): the foot cannot move the ZMP where the error needs it
+            lags = xi[i] * z_err[i] < 0.0 and abs(z_err[i]) > ev.capture_zmp_error
+            self.saturated[i] = self.saturated[i] + self.dt if lags else 0.0
+        growth = math.exp(self.omega * max(cur.t1 - ctx.t, 0.0))
+        limit = (ev.capture_max_x, ev.capture_max_y)
+        max_step = ev.capture_speed * self.dt
+        d = [0.0, 0.0]
+        for i in (0, 1):
+            fire = abs(xi[i]) > ev.capture_deadband and self.saturated[i] >= ev.capture_zmp_time
+            target = xi[i] * growth if fire else 0.0
+            target = max(-limit[i], min(limit[i], target))
+            have = self.shift[i]
+            if abs(target) <= abs(have) or (have != 0.0 and target * have < 0.0):
+                continue  # the shift only grows (eq. C3): the new plan absorbs the rest
+            d[i] = max(-max_step, min(max_step, target - have))
+        tl = ctx.pattern.timeline
+        if d[1] != 0.0:  # sideways: the swing foot keeps its distance from the stance foot
+            y_swing = float(tl.footsteps[cur.step].pos[1]) + d[1]
+            y_stance = float(ctx.last.foot(cur.stance)[1])
+            gap = (y_swing - y_stance) if cur.swing is LEFT else (y_stance - y_swing)
+            if gap < ev.capture_min_width:
+                d[1] += (ev.capture_min_width - gap) * (1.0 if cur.swing is LEFT else -1.0)
+        if d[0] == 0.0 and d[1] == 0.0:
+            return False
+        seg = tl.segment_at(ctx.t)
+        if seg.kind != "SSP" or seg.step != cur.step:
+            return False
+        tl.shift_footholds(cur.step, (d[0], d[1]), ctx.t)
+        self.shift = [self.shift[0] + d[0], self.shift[1] + d[1]]
+        self.unplanned += math.hypot(d[0], d[1])
+        if self.unplanned < ev.capture_replan:
+            return True
+        self.unplanned = 0.0
+        k = ev.capture_anchor
+        e = self.error
+        ctx.replan_from_last((k * e[0], k * e[1]), (k * self.rate[0], k * self.rate[1]))
+        return True
