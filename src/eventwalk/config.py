@@ -265,12 +265,12 @@ class EventConfig:
     partial_margin: Annotated[float, Range(0.0, 0.05, "m")] = 0.015
     """The ZMP is kept this far inside the supported part of the sole [m]."""
     capture_step: bool = True
-    """Beyond the paper: in the SSP the running step's foothold (and every later one) moves
-    with the measured divergent component of the CoM beyond ``capture_deadband`` (eqs.
-    C1-C3, phases/capture_step.py); event-based modes only."""
+    """Beyond the paper: in the SSP, while the ZMP cannot follow its reference, the running
+    step's foothold (and every later one) moves to capture the measured error of the CoM's
+    divergent component (eqs. C1-C4, phases/capture_step.py); event-based modes only."""
     capture_deadband: Annotated[float, Range(0.0, 0.2, "m")] = 0.02
     """DCM error that moves no foothold [m] (above the error of undisturbed walking)."""
-    capture_speed: Annotated[float, Range(0.0, 5.0, "m/s")] = 0.5
+    capture_speed: Annotated[float, Range(0.0, 5.0, "m/s")] = 1.0
     """Speed limit of that motion [m/s]."""
     capture_max_x: Annotated[float, Range(0.0, 0.3, "m")] = 0.15
     """Largest foothold shift along the walk per step [m]."""
@@ -293,9 +293,6 @@ class EventConfig:
     ``capture_settle + capture_filter`` into the SSP."""
     capture_replan: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
     """Foothold motion after which the CoG is replanned [m]."""
-    capture_anchor: Annotated[float, Range(0.0, 1.0)] = 0.0
-    """Share of the measured CoM error (position and rate) by which such a replan starts
-    from the estimated state instead of the commanded one (0: the commanded)."""
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` unless every field is in its range."""

@@ -217,3 +217,32 @@ def test_limit_support_clamps_that_placement_only() -> None:
     assert dsp.zmp1 == pytest.approx(stand.zmp0)
     # the next placement of the right foot plans on the whole sole again
     assert later.zmp0 == pytest.approx(before_later)
+
+
+def test_shift_footholds_moves_that_step_and_later_ones_and_re_aims_the_swing() -> None:
+    tl = _timeline()
+    seg = next(s for s in tl.segments if s.kind == "SSP" and s.step == 2)
+    t = seg.t0 + 0.4 * (seg.t1 - seg.t0)
+    before = [f.pos.copy() for f in tl.footsteps]
+    nxt = next(s for s in tl.segments if s.kind == "SSP" and s.step == 3)
+    zmp_before = nxt.zmp0.copy()
+    refs0 = tl.evaluate(np.array([t]))
+    tl.shift_footholds(2, (0.05, -0.02), t)
+    for j, (old, new) in enumerate(zip(before, tl.footsteps, strict=True)):
+        expect = old + (np.array([0.05, -0.02, 0.0]) if j >= 2 else 0.0)
+        np.testing.assert_allclose(new.pos, expect, atol=1e-15)
+    refs1 = tl.evaluate(np.array([t]))
+    for a, b in ((refs0.feet_pos, refs1.feet_pos), (refs0.feet_vel, refs1.feet_vel),
+                 (refs0.feet_acc, refs1.feet_acc)):
+        np.testing.assert_allclose(b, a, atol=1e-9)  # no jump of the swing foot at t
+    f = 0 if seg.swing == "l" else 1
+    end = tl.evaluate(np.array([seg.t1]))
+    np.testing.assert_allclose(end.feet_pos[f, 0], tl.footsteps[2].pos, atol=1e-9)
+    # the ZMP of the following SSP is planned on the moved foot
+    np.testing.assert_allclose(nxt.zmp0, zmp_before + np.array([0.05, -0.02]), atol=1e-12)
+
+
+def test_shift_footholds_rejects_an_unknown_step() -> None:
+    tl = _timeline()
+    with pytest.raises(ValueError, match="no step"):
+        tl.shift_footholds(len(tl.footsteps), (0.01, 0.0), 0.0)

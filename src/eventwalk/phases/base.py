@@ -26,8 +26,6 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import Any, ClassVar, NamedTuple
 
-import numpy as np
-
 from eventwalk.config import RunConfig
 from eventwalk.planning.leg_reach import LegMargins
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
@@ -166,11 +164,8 @@ class PhaseContext:
         share = self.cfg.events.liftoff_ignore
         return self.t >= cur.t0 + share * (cur.t1 - cur.t0)
 
-    def replan_from_last(
-        self, dp: tuple[float, float] = (0.0, 0.0), dv: tuple[float, float] = (0.0, 0.0)
-    ) -> None:
-        """Replan the CoG from the state commanded in the previous cycle (continuity), moved
-        by ``dp``, ``dv`` (x, y; the capture step's share of the measured error).
+    def replan_from_last(self) -> None:
+        """Replan the CoG from the state commanded in the previous cycle (continuity).
 
         That state is one control cycle old: it is carried forward to ``t`` (otherwise the
         new plan starts at ``t`` where the old one was at ``t - dt``, a one-cycle stop of the
@@ -182,9 +177,6 @@ class PhaseContext:
         dt = self.cfg.sim.control_dt
         p = last.cog_pos[:2] + dt * last.cog_vel[:2] + (0.5 * dt * dt) * last.cog_acc[:2]
         v = last.cog_vel[:2] + dt * last.cog_acc[:2]
-        if dp != (0.0, 0.0) or dv != (0.0, 0.0):
-            p = p + np.asarray(dp)
-            v = v + np.asarray(dv)
         self.pattern.replan(self.t, p, v, last.cog_acc[:2])
 
 

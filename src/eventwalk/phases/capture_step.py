@@ -8,25 +8,32 @@ land on time, and nothing moves the footholds. The capture step closes that loop
 linear inverted pendulum's divergent component of motion (DCM, "capture point"),
 ``xi = c + c' / omega``, ``omega = sqrt(g / z_c)``:
 
-* the error of the whole-body CoM the controller estimates (encoders, IMU, anchored at the
+* from ``capture_settle`` into the SSP (the estimate has settled on the new stance foot), the
+  error of the whole-body CoM the controller estimates (encoders, IMU, anchored at the
   supporting foot) against the CoM of the command (:class:`~eventwalk.phases.base.
-  PhaseFeedback` ``com_error``), ``e = c_est - c_cmd`` (x, y), and its rate ``e'`` through
-  a first-order filter of time constant ``capture_filter`` (C1);
+  PhaseFeedback` ``com_error``), ``e = c_est - c_cmd - e_0`` (x, y; ``e_0`` its value when
+  the measurement starts), and its rate ``e'`` through a first-order filter of time
+  constant ``capture_filter`` (C1);
 * the DCM error ``e_xi = e + e' / omega`` (C2);
-* during the SSP, up to ``capture_until`` of it, the foothold of the running step (and every
-  later one) moves by ``d``, integrating the DCM error beyond a deadband ``d_0``:
-  ``d' = K dz(e_xi)``, ``dz(u) = sign(u) max(|u| - d_0, 0)`` per axis (C3), at most
-  ``capture_speed`` fast and at most ``capture_max_x``/``capture_max_y`` per step; sideways
-  the swing foot keeps ``capture_min_width`` from the stance foot;
-* the swing foot is re-aimed in flight (:func:`~eventwalk.planning.swing_retarget.
-  retarget_swing`) and the CoG replanned from the state commanded last (continuity), once
-  the foothold has moved ``capture_replan`` since the last replan.
+* the foothold shift that captures it where the SSP ends, ``t_1``: an error of the DCM
+  grows as ``e^{omega t}`` while the ZMP stays put, so ``d = e_xi e^{omega (t_1 - t)}``,
+  0 while ``|e_xi| <= capture_deadband`` (C3);
+* it fires only while the ZMP cannot follow its reference, ``|p_meas - p_cmd| >
+  capture_zmp_error`` for ``capture_zmp_time`` (C4): the stabilizer has lost its authority
+  (a heel or toe on an edge), and what the ankle can still correct it corrects itself.
 
-With ``d_0`` above the error of undisturbed walking the response never fires on flat
-ground (the flat-ground figures are the paper controller's). The integral form drives the
-DCM error back into the deadband whatever the plan's own adaptation: an error the new plan
-absorbs stops the motion, one it does not (a foot that cannot carry the ZMP) moves the
-foot further.
+Then, up to ``capture_until`` of the SSP, the running step's foothold and every later one
+move towards ``d`` (per axis, only growing, at most ``capture_speed`` fast and at most
+``capture_max_x``/``capture_max_y``; sideways the swing foot keeps ``capture_min_width``
+from the stance foot). The swing foot is re-aimed in flight (:func:`~eventwalk.planning.
+swing_retarget.retarget_swing`) and the CoG replanned from the state commanded last
+(continuity) each time the foothold has moved ``capture_replan``.
+
+On flat ground neither condition holds (the flat-ground walks are bit-identical to the
+paper's controller, ``benchmarks/regress_walk.py``). Measured, and not kept: an integral
+law ``d' = K dz(e_xi)`` (it moved the footholds of the undisturbed steps around a drop and
+halved the drop family's successes), and replanning from the estimated state instead of
+the commanded one (the commanded CoG jumps by the error; drops then collapse).
 """
 
 from __future__ import annotations
@@ -36,6 +43,12 @@ import math
 from eventwalk.config import EventConfig
 from eventwalk.phases.base import PhaseContext
 from eventwalk.types import GRAVITY, LEFT, PhaseName
+
+
+def capture_target(xi: float, t_left: float, omega: float, deadband: float) -> float:
+    """Eq. (C3): the foothold shift that captures a DCM error ``xi`` [m] growing for the
+    ``t_left`` [s] left of the SSP, ``xi e^{omega t_left}``; 0 within the deadband."""
+    return xi * math.exp(omega * max(t_left, 0.0)) if abs(xi) > deadband else 0.0
 
 
 class CaptureStep:
@@ -94,16 +107,16 @@ class CaptureStep:
             return False
         xi = self.dcm_error()
         z_err = ctx.feedback.zmp_error or (0.0, 0.0)
-        for i in (0, 1):  # eq. (C4): the foot cannot move the ZMP where the error needs it
-            lags = xi[i] * z_err[i] < 0.0 and abs(z_err[i]) > ev.capture_zmp_error
+        for i in (0, 1):  # eq. (C4): the ZMP cannot follow its reference
+            lags = abs(z_err[i]) > ev.capture_zmp_error
             self.saturated[i] = self.saturated[i] + self.dt if lags else 0.0
-        growth = math.exp(self.omega * max(cur.t1 - ctx.t, 0.0))
         limit = (ev.capture_max_x, ev.capture_max_y)
         max_step = ev.capture_speed * self.dt
         d = [0.0, 0.0]
         for i in (0, 1):
-            fire = abs(xi[i]) > ev.capture_deadband and self.saturated[i] >= ev.capture_zmp_time
-            target = xi[i] * growth if fire else 0.0
+            if self.saturated[i] < ev.capture_zmp_time:
+                continue
+            target = capture_target(xi[i], cur.t1 - ctx.t, self.omega, ev.capture_deadband)
             target = max(-limit[i], min(limit[i], target))
             have = self.shift[i]
             if abs(target) <= abs(have) or (have != 0.0 and target * have < 0.0):
@@ -127,7 +140,5 @@ class CaptureStep:
         if self.unplanned < ev.capture_replan:
             return True
         self.unplanned = 0.0
-        k = ev.capture_anchor
-        e = self.error
-        ctx.replan_from_last((k * e[0], k * e[1]), (k * self.rate[0], k * self.rate[1]))
+        ctx.replan_from_last()
         return True

@@ -1,0 +1,116 @@
+"""The capture step moves the running step's foothold (phases/capture_step.py, C1-C4)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from eventwalk.config import GaitConfig, RunConfig
+from eventwalk.paper import paper_config
+from eventwalk.phases.base import NO_FEEDBACK
+from eventwalk.phases.capture_step import capture_target
+from eventwalk.phases.machine import PhaseMachine
+from eventwalk.planning.footsteps import plan_straight
+from eventwalk.planning.pattern import PatternGenerator
+from eventwalk.planning.three_mass import ThreeMassParams
+from eventwalk.types import GRAVITY, Side
+
+DT = 0.001
+
+
+def test_capture_target_by_hand() -> None:
+    omega = math.sqrt(GRAVITY / 1.04)  # 3.0713 1/s
+    # 5 cm of DCM error with 0.2 s of the SSP left: 0.05 e^{0.61426} = 0.05 * 1.84828
+    assert capture_target(0.05, 0.2, omega, 0.02) == pytest.approx(0.092414, abs=1e-6)
+    assert capture_target(-0.05, 0.0, omega, 0.02) == pytest.approx(-0.05)
+    assert capture_target(0.019, 0.3, omega, 0.02) == 0.0  # within the deadband
+
+
+def make(mode: str = "impact+glide", paper: bool = False, **events: float) -> PhaseMachine:
+    cfg = RunConfig(mode=mode, gait=dataclasses.replace(GaitConfig(), n_steps=4))
+    cfg = cfg.replace(events=dataclasses.replace(cfg.events, **events))
+    cfg = paper_config(cfg) if paper else cfg
+    left0, right0 = np.array([0.0, 0.095, 0.0]), np.array([0.0, -0.095, 0.0])
+    masses = ThreeMassParams(m_body=51.0, m_foot=4.6, foot_height=0.26)
+    pattern = PatternGenerator(cfg.gait, cfg.collocation, masses,
+                               plan_straight(cfg.gait, left0, right0), left0=left0, right0=right0)
+    pattern.start()
+    return PhaseMachine(cfg, pattern)
+
+
+def walk(m: PhaseMachine, step: int, com_error, zmp_error) -> list[np.ndarray]:
+    """Drive the machine to the end of SSP ``step``; in that SSP feed the scripted errors
+    (functions of the time into the SSP). Returns the footholds after it."""
+    seg = next(s for s in m.pattern.timeline.segments if s.kind == "SSP" and s.step == step)
+    t = 0.0
+    while t < seg.t1 - 2 * DT:
+        now = m.pattern.timeline.segment_at(t)
+        contact = {Side.LEFT: True, Side.RIGHT: True}
+        if now.kind == "SSP" and now.swing is not None:
+            contact[now.swing] = False
+        fb = NO_FEEDBACK._replace(com_error=(0.0, 0.0), zmp_error=(0.0, 0.0))
+        if now is seg:
+            fb = fb._replace(com_error=com_error(t - seg.t0), zmp_error=zmp_error(t - seg.t0))
+        m.update(t, contact, fb)
+        t = round(t + DT, 9)
+    return [f.pos.copy() for f in m.pattern.footsteps]
+
+
+def falling_forward(tau: float) -> tuple[float, float]:
+    """The CoM runs ahead of the command at 0.3 m/s from 0.1 s into the SSP."""
+    return (0.3 * max(tau - 0.1, 0.0), 0.0)
+
+
+def zmp_stuck(tau: float) -> tuple[float, float]:
+    return (-0.06, 0.0)  # the measured ZMP 6 cm behind its reference: a heel on an edge
+
+
+def test_a_foot_that_cannot_carry_the_zmp_moves_the_next_footholds_forward() -> None:
+    base = [f.pos.copy() for f in make().pattern.footsteps]
+    after = walk(make(), 2, falling_forward, zmp_stuck)
+    shift = after[2] - base[2]
+    assert 0.05 < shift[0] <= 0.15 + 1e-12  # forward, at most capture_max_x
+    assert shift[1] == pytest.approx(0.0) and shift[2] == pytest.approx(0.0)
+    for j in (3, 4):  # the later footholds move with it; the earlier ones stay
+        np.testing.assert_allclose(after[j] - base[j], shift, atol=1e-12)
+    for j in (0, 1):
+        np.testing.assert_allclose(after[j], base[j], atol=1e-12)
+
+
+@pytest.mark.parametrize("case", ["zmp follows", "paper", "normal mode", "switch off"])
+def test_no_shift_while_the_ankle_has_authority_or_the_switch_is_off(case: str) -> None:
+    zmp = (lambda tau: (0.0, 0.0)) if case == "zmp follows" else zmp_stuck
+    kw = {"paper": case == "paper", "mode": "normal" if case == "normal mode" else
+          "impact+glide"}
+    m = make(**kw, **({"capture_step": False} if case == "switch off" else {}))
+    base = [f.pos.copy() for f in m.pattern.footsteps]
+    after = walk(m, 2, falling_forward, zmp)
+    for a, b in zip(after, base, strict=True):
+        np.testing.assert_allclose(a, b, atol=1e-15)
+
+
+def test_the_shift_is_rate_limited() -> None:
+    base = make().pattern.footsteps[2].pos.copy()
+    m = make(capture_speed=0.05)
+    seg = next(s for s in m.pattern.timeline.segments if s.kind == "SSP" and s.step == 2)
+    after = walk(m, 2, falling_forward, zmp_stuck)
+    ev = m.cfg.events
+    window = ev.capture_until * (seg.t1 - seg.t0) - ev.capture_settle - ev.capture_filter
+    assert 0.0 < after[2][0] - base[0] <= 0.05 * window + 1e-9
+
+
+def test_sideways_the_swing_foot_keeps_its_distance_from_the_stance_foot() -> None:
+    m = make()
+    seg = next(s for s in m.pattern.timeline.segments if s.kind == "SSP" and s.step == 2)
+    stance_y = float((seg.left if seg.stance is Side.LEFT else seg.right)[1])
+    inward = 1.0 if seg.swing is Side.RIGHT else -1.0  # from the swing foot to the stance foot
+    base = m.pattern.footsteps[2].pos.copy()
+    # the CoM drifts towards the stance foot's side fast: the capture would cross the feet
+    after = walk(m, 2, lambda tau: (0.0, inward * 0.5 * max(tau - 0.1, 0.0)),
+                 lambda tau: (0.0, -0.06))
+    assert (after[2][1] - base[1]) * inward > 0.0  # it moved inwards ...
+    gap = abs(after[2][1] - stance_y)
+    assert gap == pytest.approx(m.cfg.events.capture_min_width, abs=1e-9)  # ... to the limit
