@@ -33,12 +33,16 @@ def test_paper_config_turns_switches_off() -> None:
 
 
 def test_the_switches_of_issue_9_are_listed() -> None:
-    assert set(BEYOND_PAPER) == {"events.partial_foothold", "events.glide_deadband"}
+    assert set(BEYOND_PAPER) == {
+        "events.capture_step", "events.partial_foothold", "events.glide_deadband"}
     assert set(EXPERIMENTAL) <= set(BEYOND_PAPER)
-    # both are experimental today: the default controller is the paper's
-    assert set(EXPERIMENTAL) == set(BEYOND_PAPER) and paper_config(RunConfig()) == RunConfig()
+    # the capture step is on by default, the other two are experimental (off)
+    assert set(BEYOND_PAPER) - set(EXPERIMENTAL) == {"events.capture_step"}
+    assert RunConfig().events.capture_step is True
+    assert paper_config(RunConfig()).events.capture_step is False
+    assert paper_config(RunConfig()) != RunConfig()
     # a switch turned on in a config file is off again with --paper
-    for name in ("partial_foothold", "glide_deadband"):
+    for name in ("capture_step", "partial_foothold", "glide_deadband"):
         on = RunConfig().replace(events=dataclasses.replace(RunConfig().events, **{name: True}))
         assert getattr(paper_config(on).events, name) is False
 
@@ -54,5 +58,5 @@ def test_reproduces_walk_commands_name_the_papers_controller() -> None:
     events = dataclasses.replace(PLATFORM_CONFIG.events, glide_deadband=True)
     ours = PLATFORM_CONFIG.replace(events=events)  # a base with a switch on
     paper = _walk_command(spec, paper_config(ours), Path("p.png"))
-    assert paper is not None and "--paper" not in paper  # the default is the paper's today
+    assert paper is not None and "--paper" in paper  # the default has the capture step on
     assert _walk_command(spec, paper_config(PLATFORM_CONFIG), Path("p.png")) == paper
