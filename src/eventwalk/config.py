@@ -291,6 +291,19 @@ class EventConfig:
     capture_filter: Annotated[float, Range(0.001, 1.0, "s")] = 0.02
     """Time constant of the CoM error's rate filter [s]; the foothold moves from
     ``capture_settle + capture_filter`` into the SSP."""
+    stub_relift: bool = True
+    """Beyond the paper: a swing contact far from the foothold is a stub: the foot is lifted
+    over it and goes on to its foothold (eqs. R0-R1, phases/stub.py); event-based modes."""
+    stub_distance: Annotated[float, Range(0.0, 1.0, "m")] = 0.1
+    """A contact this far from the foothold (horizontally) or further is a stub [m]."""
+    stub_lift: Annotated[float, Range(0.0, 0.2, "m")] = 0.04
+    """How high above where it touched the foot is lifted [m]."""
+    stub_rest: Annotated[float, Range(0.0, 1.0, "s")] = 0.12
+    """A stub needs at least this much of the SSP left [s] (else: an early contact)."""
+    stub_ignore: Annotated[float, Range(0.0, 0.5, "s")] = 0.05
+    """Contacts ignored after a re-lift while the foot lifts off [s]."""
+    stub_max: Annotated[int, Range(0, 10)] = 2
+    """Re-lifts per step at most."""
     capture_replan: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
     """Foothold motion after which the CoG is replanned [m]."""
 

@@ -22,6 +22,7 @@ from eventwalk.config import RunConfig
 
 BEYOND_PAPER: tuple[str, ...] = (
     "events.capture_step",
+    "events.stub_relift",
     "events.partial_foothold",
     "events.glide_deadband",
 )

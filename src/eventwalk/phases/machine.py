@@ -39,6 +39,7 @@ from eventwalk.phases.glide_height import HeightGlide
 from eventwalk.phases.impact import Impact
 from eventwalk.phases.partial_foothold import PartialFoothold
 from eventwalk.phases.ssp import SSP
+from eventwalk.phases.stub import StubRelift
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
 from eventwalk.types import PhaseName, Side
 
@@ -66,7 +67,8 @@ class PhaseMachine:
         self.pattern = pattern
         self.phases: dict[PhaseName, Phase] = {
             PhaseName.DSP: DSP(),
-            PhaseName.SSP: SSP(cfg.impact_enabled, cfg.glide_enabled),
+            PhaseName.SSP: SSP(cfg.impact_enabled, cfg.glide_enabled,
+                               StubRelift(cfg.events) if cfg.events.stub_relift else None),
             PhaseName.IMPACT: Impact(),
             PhaseName.GLIDE: HeightGlide(cfg.height) if cfg.height_enabled else Glide(),
         }

@@ -50,3 +50,30 @@ def retarget_swing(traj: PiecewiseQuintic, tau0: float, end_xy: ArrayLike) -> Pi
         coeffs[k, :, 2:] = quintic_coeffs(z0[0][2], z0[1][2], z0[2][2], z1[0][2], z1[1][2],
                                           z1[2][2], s1 - s0)
     return PiecewiseQuintic(breaks, coeffs)
+
+
+def relift_swing(
+    traj: PiecewiseQuintic, tau0: float, rest: float, end: ArrayLike, lift: float
+) -> PiecewiseQuintic:
+    """A swing that stubbed its toe at local time ``tau0`` of ``traj``: from the state there,
+    in ``rest`` seconds, to rest at ``end`` (3-vector), lifted over the obstruction.
+
+    Horizontally (x, y) one quintic to rest at ``end``; vertically two, from the state at
+    ``tau0`` to rest at ``z_0 + lift`` at ``rest / 2`` (``z_0`` the height where the foot
+    touched) and from there to rest at ``end``'s height, so the foot clears what it touched
+    by ``lift`` before it moves on (eq. R1 of :mod:`eventwalk.phases.stub`).
+    """
+    if rest < 2.0 * MIN_REST:
+        raise ValueError(f"only {rest:.4f} s of the swing is left to re-lift")
+    e = np.asarray(end, dtype=np.float64).reshape(3)
+    p, v, a = traj.eval_scalar(max(tau0, 0.0))
+    half = 0.5 * rest
+    apex = max(float(p[2]), float(e[2])) + lift
+    cxy = quintic_coeffs(p[:2], v[:2], a[:2], e[:2], 0.0, 0.0, rest)
+    pm, vm, am = quintic_eval(cxy, half)
+    coeffs = np.empty((2, 6, 3))
+    coeffs[0, :, :2] = cxy
+    coeffs[1, :, :2] = quintic_coeffs(pm, vm, am, e[:2], 0.0, 0.0, half)
+    coeffs[0, :, 2:] = quintic_coeffs(p[2], v[2], a[2], apex, 0.0, 0.0, half)
+    coeffs[1, :, 2:] = quintic_coeffs(apex, 0.0, 0.0, e[2], 0.0, 0.0, half)
+    return PiecewiseQuintic([0.0, half, rest], coeffs)

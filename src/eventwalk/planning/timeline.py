@@ -49,7 +49,7 @@ from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps, ot
 from eventwalk.planning.load import support_share_left
 from eventwalk.planning.support_limits import SupportLimit, clamp_zmp
 from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory, swing_trajectory
-from eventwalk.planning.swing_retarget import MIN_REST, retarget_swing
+from eventwalk.planning.swing_retarget import MIN_REST, relift_swing, retarget_swing
 from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
 from eventwalk.types import LEFT, RIGHT, FloatArray, Side
 
@@ -469,18 +469,35 @@ class Timeline:
         if not 0 <= step < len(self.footsteps):
             raise ValueError(f"no step {step}")
         seg = self.segment_at(t)
-        src: PiecewiseQuintic | None = None
-        t_src = seg.t0
-        if seg.kind == "SSP" and seg.step == step and seg.ramp_t1 - t > MIN_REST:
-            ov = seg.swing_override
-            src, t_src = (ov[1], ov[0]) if ov is not None and t >= ov[0] else (
-                seg.swing_traj, seg.t0)
+        src = self._swing_at(seg, step, t)
         for j in range(step, len(self.footsteps)):
             self.footsteps[j] = self.footsteps[j].with_pos(self.footsteps[j].pos + d)
         self._assign_geometry()
         if src is not None:
             end = self.footsteps[step].pos[:2]
-            seg.swing_override = (t, retarget_swing(src, t - t_src, end))
+            seg.swing_override = (t, retarget_swing(src[0], t - src[1], end))
+
+    def relift_swing(self, t: float, lift: float) -> None:
+        """Lift the swing foot running at ``t`` over what it touched, then on to its foothold
+        by the SSP's end (:func:`~eventwalk.planning.swing_retarget.relift_swing`; the stub
+        response, :mod:`~eventwalk.phases.stub`)."""
+        seg = self.segment_at(t)
+        src = self._swing_at(seg, seg.step, t)
+        if src is None:
+            raise ValueError(f"no swing foot to re-lift at t = {t} ({seg.kind})")
+        end = self.footsteps[seg.step].pos
+        seg.swing_override = (t, relift_swing(src[0], t - src[1], seg.ramp_t1 - t, end, lift))
+
+    @staticmethod
+    def _swing_at(seg: Segment, step: int, t: float) -> tuple[PiecewiseQuintic, float] | None:
+        """The trajectory the swing foot of ``seg`` (towards foothold ``step``) follows at
+        ``t`` and its start time; ``None`` if there is none or too little of it is left."""
+        if seg.kind != "SSP" or seg.step != step or seg.ramp_t1 - t <= MIN_REST:
+            return None
+        ov = seg.swing_override
+        if ov is not None and t >= ov[0]:
+            return ov[1], ov[0]
+        return (seg.swing_traj, seg.t0) if seg.swing_traj is not None else None
 
     def limit_support(self, side: Side, t: float, limit: SupportLimit) -> None:
         """Keep the ZMP planned on foot ``side`` in ``limit`` (eq. S3 of
