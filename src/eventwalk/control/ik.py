@@ -20,25 +20,27 @@ converted once); :func:`forward_feet` returns tuples.
 The leg IK is Kajita's closed form ("Introduction to Humanoid Robotics", sec. 2.5) with the
 pelvis joints' rotation in the hip frame. The knee takes the positive (flexed) branch, hip
 yaw comes from ``atan2`` and stays near 0 for straight walking, so the solution is
-continuous. Everything is scalar ``math`` (``benchmarks/bench_ik.py`` times it).
+continuous.
+
+The kinematics proper (pelvis, one leg's IK, one leg's chain of frames, the range clip) is
+scalar ``math`` on float tuples compiled once by numba (``cache=True``: a fresh process
+loads the compiled code); :func:`solve`, :func:`forward_feet` and :func:`leg_frames` make
+one compiled call each. ``benchmarks/bench_ik.py`` times them.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from math import acos as _acos
-from math import atan2 as _atan2
-from math import cos as _cos
-from math import sin as _sin
-from math import sqrt as _sqrt
+from math import acos, atan2, cos, sin, sqrt
 from typing import NamedTuple
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
 from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, N_JOINTS, RobotParams
-from eventwalk.types import LEFT, RIGHT, SIDES, FloatArray
+from eventwalk.types import FloatArray
 
 Mat = tuple[float, float, float, float, float, float, float, float, float]
 """A rotation matrix as 9 floats, row-major."""
@@ -65,13 +67,17 @@ RELAXED_ARM_POSE: dict[str, float] = {
 """Arms hanging slightly out and bent (inside the software ranges) [rad]."""
 
 _IL, _IR = JOINT_NAMES.index("l_hip_yaw"), JOINT_NAMES.index("r_hip_yaw")
-_I_HIP_YAW = {LEFT: _IL, RIGHT: _IR}
 _ITL, _ITR = JOINT_NAMES.index("l_toe"), JOINT_NAMES.index("r_toe")
-_LEG_JOINT_IDX = (*range(_IL, _IL + 7), *range(_IR, _IR + 7))
+_LEG_JOINT_IDX = np.array([*range(_IL, _IL + 7), *range(_IR, _IR + 7)])
 """Both legs' joints (hip yaw .. toe), for the range test."""
-_LEG_IDX = frozenset(JOINT_NAMES.index(f"{s}_{j}") for s in SIDES for j in LEG_JOINTS)
-_UPPER_IDX = tuple(i for i in range(N_JOINTS) if i not in _LEG_IDX)
+_LEG_IDX = frozenset(JOINT_NAMES.index(f"{s}_{j}") for s in "lr" for j in LEG_JOINTS)
+_UPPER_IDX = np.array([i for i in range(N_JOINTS) if i not in _LEG_IDX])
 _NAME_IDX = {n: i for i, n in enumerate(JOINT_NAMES)}
+# the entries of ``_Geom.consts``
+_L1, _L2, _HALF_SPACING, _PELVIS_TO_HIP, _KNEE_LO, _KNEE_HI, _COS_KNEE_LO, _COS_KNEE_HI = range(8)
+
+_jit = numba.njit(cache=True)
+"""Compiled once (and cached on disk); IEEE arithmetic as in Python (no fast-math)."""
 
 
 class IKResult(NamedTuple):
@@ -96,42 +102,26 @@ class IKResult(NamedTuple):
 class _Geom:
     """Per-``RobotParams`` constants of the IK, built once and cached."""
 
-    __slots__ = (
-        "params",
-        "l1",
-        "l2",
-        "half_spacing",
-        "pelvis_to_hip",
-        "lo",
-        "hi",
-        "knee_lo",
-        "knee_hi",
-        "cos_knee_lo",
-        "cos_knee_hi",
-        "default_q",
-    )
+    __slots__ = ("params", "consts", "lo", "hi", "default_q")
 
     def __init__(self, params: RobotParams) -> None:
         self.params = params
-        self.l1 = float(params.thigh_length)
-        self.l2 = float(params.shank_length)
-        self.half_spacing = 0.5 * float(params.hip_spacing)
-        self.pelvis_to_hip = float(params.pelvis_to_hip)
         rng = [params.software_range(n) for n in JOINT_NAMES]
-        self.lo = [r[0] for r in rng]
-        self.hi = [r[1] for r in rng]
+        self.lo = np.array([r[0] for r in rng])
+        self.hi = np.array([r[1] for r in rng])
         klo, khi = params.software_range("l_knee")
         if khi <= 0.0 or khi > math.pi:
             raise ValueError(f"knee software range {klo, khi} leaves no flexed leg")
-        self.knee_lo = max(klo, 0.0)
-        self.knee_hi = khi
-        self.cos_knee_lo = math.cos(self.knee_lo)
-        self.cos_knee_hi = math.cos(self.knee_hi)
-        q = [0.0] * N_JOINTS
+        knee_lo = max(klo, 0.0)
+        self.consts = np.array([
+            params.thigh_length, params.shank_length, 0.5 * params.hip_spacing,
+            params.pelvis_to_hip, knee_lo, khi, math.cos(knee_lo), math.cos(khi),
+        ])  # fmt: skip
+        """The legs' lengths and the knee's range (indices ``_L1`` .. ``_COS_KNEE_HI``)."""
+        q = np.zeros(N_JOINTS)
         for name, v in RELAXED_ARM_POSE.items():
             q[_NAME_IDX[name]] = v
-        for i in _UPPER_IDX:  # 0 may lie outside a software range: clip the default
-            q[i] = min(max(q[i], self.lo[i]), self.hi[i])
+        _clip(q, _UPPER_IDX, self.lo, self.hi)  # 0 may lie outside a software range
         self.default_q = q
 
 
@@ -150,10 +140,7 @@ def _geom(params: RobotParams) -> _Geom:
 
 def default_q(params: RobotParams) -> FloatArray:
     """The default joint vector: legs and pelvis 0, relaxed arms, head 0 (clipped)."""
-    return np.array(_geom(params).default_q)
-
-
-# --- scalar 3x3 helpers (row-major 9-tuples) ------------------------------------------
+    return _geom(params).default_q.copy()
 
 
 def _mat(rot: ArrayLike) -> Mat:
@@ -172,9 +159,20 @@ def _vec(p: ArrayLike) -> Vec:
     return (x, y, z)
 
 
+def _q_array(q: ArrayLike) -> FloatArray:
+    qa = np.asarray(q, dtype=float)
+    if qa.shape != (N_JOINTS,):
+        raise ValueError(f"q must have {N_JOINTS} entries, got shape {qa.shape}")
+    return qa
+
+
+# --- compiled scalar kernels (row-major 9-tuples) ---------------------------------------
+
+
+@_jit
 def _mul_rz(m: Mat, a: float) -> Mat:
     """``m @ Rz(a)``."""
-    c, s = math.cos(a), math.sin(a)
+    c, s = cos(a), sin(a)
     m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
     return (
         m0 * c + m1 * s, m1 * c - m0 * s, m2,
@@ -183,9 +181,10 @@ def _mul_rz(m: Mat, a: float) -> Mat:
     )  # fmt: skip
 
 
+@_jit
 def _mul_rx(m: Mat, a: float) -> Mat:
     """``m @ Rx(a)``."""
-    c, s = math.cos(a), math.sin(a)
+    c, s = cos(a), sin(a)
     m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
     return (
         m0, m1 * c + m2 * s, m2 * c - m1 * s,
@@ -194,9 +193,10 @@ def _mul_rx(m: Mat, a: float) -> Mat:
     )  # fmt: skip
 
 
+@_jit
 def _mul_ry(m: Mat, a: float) -> Mat:
     """``m @ Ry(a)``."""
-    c, s = math.cos(a), math.sin(a)
+    c, s = cos(a), sin(a)
     m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
     return (
         m0 * c - m2 * s, m1, m0 * s + m2 * c,
@@ -205,15 +205,12 @@ def _mul_ry(m: Mat, a: float) -> Mat:
     )  # fmt: skip
 
 
-def _np_mat(m: Mat) -> FloatArray:
-    return np.array(m).reshape(3, 3)
-
-
-def _pelvis(g: _Geom, pb: Vec, rb: Mat, q_pyaw: float, q_proll: float) -> tuple[Mat, Vec, Vec]:
+@_jit
+def _pelvis(c: FloatArray, pb: Vec, rb: Mat, q_pyaw: float, q_proll: float) -> tuple[Mat, Vec, Vec]:
     """Pelvis rotation ``R_body Rz(pelvis_yaw) Rx(pelvis_roll)`` and the world positions of
     the left and right hip points."""
     rp = _mul_rx(_mul_rz(rb, q_pyaw), q_proll)
-    hs, ph = g.half_spacing, g.pelvis_to_hip
+    hs, ph = c[_HALF_SPACING], c[_PELVIS_TO_HIP]
     bx = pb[0] - ph * rp[2]
     by = pb[1] - ph * rp[5]
     bz = pb[2] - ph * rp[8]
@@ -222,12 +219,27 @@ def _pelvis(g: _Geom, pb: Vec, rb: Mat, q_pyaw: float, q_proll: float) -> tuple[
     return rp, hip_l, hip_r
 
 
+@_jit
+def _clip(q: FloatArray, idx: np.ndarray, lo: FloatArray, hi: FloatArray) -> int:
+    """Clip ``q[i]`` for ``i`` in ``idx`` into ``[lo[i], hi[i]]``; the clipped ``i`` as bits."""
+    clipped = 0
+    for i in idx:
+        if q[i] < lo[i]:
+            q[i] = lo[i]
+            clipped |= 1 << i
+        elif q[i] > hi[i]:
+            q[i] = hi[i]
+            clipped |= 1 << i
+    return clipped
+
+
 # --- inverse kinematics ---------------------------------------------------------------
 
 
-def _leg_ik(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec, pa: Vec, f: Mat) -> bool:
+@_jit
+def _leg_ik(c: FloatArray, q: FloatArray, i0: int, rp: Mat, hip: Vec, pa: Vec, f: Mat) -> bool:
     """One leg's six joints into ``q[i0:i0+6]`` (unclipped except the knee); reachable?"""
-    l1, l2 = g.l1, g.l2
+    l1, l2 = c[_L1], c[_L2]
     dx, dy, dz = hip[0] - pa[0], hip[1] - pa[1], hip[2] - pa[2]
     f00, f01, f02, f10, f11, f12, f20, f21, f22 = f
     # ankle -> hip in the foot frame
@@ -236,24 +248,24 @@ def _leg_ik(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec, pa: Vec, f: Ma
     rz = f02 * dx + f12 * dy + f22 * dz
     ck = (rx * rx + ry * ry + rz * rz - l1 * l1 - l2 * l2) / (2.0 * l1 * l2)
     reachable = True
-    if ck >= g.cos_knee_lo:  # too far: the knee would have to straighten past its limit
-        kn = g.knee_lo
-        reachable = ck <= g.cos_knee_lo + 1e-12
-    elif ck <= g.cos_knee_hi:  # too close: the knee would have to fold past its limit
-        kn = g.knee_hi
-        reachable = ck >= g.cos_knee_hi - 1e-12
+    if ck >= c[_COS_KNEE_LO]:  # too far: the knee would have to straighten past its limit
+        kn = c[_KNEE_LO]
+        reachable = ck <= c[_COS_KNEE_LO] + 1e-12
+    elif ck <= c[_COS_KNEE_HI]:  # too close: the knee would have to fold past its limit
+        kn = c[_KNEE_HI]
+        reachable = ck >= c[_COS_KNEE_HI] - 1e-12
     else:
-        kn = _acos(ck)
-    sk, ckn = _sin(kn), _cos(kn)
+        kn = acos(ck)
+    sk, ckn = sin(kn), cos(kn)
     # |ankle_roll| < 90 deg: with the foot pitched more than 90 deg against the hip-ankle
     # line (rz < 0) the roll keeps its sign and the pitch plane's z flips (Kajita's sign(rz))
     if rz >= 0.0:
-        ar = _atan2(ry, rz)
-        ap = -_atan2(rx, _sqrt(ry * ry + rz * rz))
+        ar = atan2(ry, rz)
+        ap = -atan2(rx, sqrt(ry * ry + rz * rz))
     else:
-        ar = _atan2(-ry, -rz)
-        ap = -_atan2(rx, -_sqrt(ry * ry + rz * rz))
-    ap -= _atan2(l1 * sk, l2 + l1 * ckn)
+        ar = atan2(-ry, -rz)
+        ap = -atan2(rx, -sqrt(ry * ry + rz * rz))
+    ap -= atan2(l1 * sk, l2 + l1 * ckn)
     # Rz(hy) Rx(hr) Ry(hp) = Rp^T F Rx(-ar) Ry(-(ap + kn)); only 5 entries are needed
     p0, p1, p2, p3, p4, p5, p6, p7, p8 = rp
     m01 = p0 * f01 + p3 * f11 + p6 * f21
@@ -263,29 +275,46 @@ def _leg_ik(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec, pa: Vec, f: Ma
     m12 = p1 * f02 + p4 * f12 + p7 * f22
     m22 = p2 * f02 + p5 * f12 + p8 * f22
     m20 = p2 * f00 + p5 * f10 + p8 * f20
-    ca, sa = _cos(ar), _sin(ar)
+    ca, sa = cos(ar), sin(ar)
     n01 = ca * m01 - sa * m02
     n11 = ca * m11 - sa * m12
     n21 = ca * m21 - sa * m22
     u2 = m21 * sa + m22 * ca
     th = -(ap + kn)
-    ct, st = _cos(th), _sin(th)
+    ct, st = cos(th), sin(th)
     n20 = m20 * ct - u2 * st
     n22 = m20 * st + u2 * ct
-    q[i0] = _atan2(-n01, n11)
-    q[i0 + 1] = _atan2(n21, _sqrt(n01 * n01 + n11 * n11))
-    q[i0 + 2] = _atan2(-n20, n22)
+    q[i0] = atan2(-n01, n11)
+    q[i0 + 1] = atan2(n21, sqrt(n01 * n01 + n11 * n11))
+    q[i0 + 2] = atan2(-n20, n22)
     q[i0 + 3] = kn
     q[i0 + 4] = ap
     q[i0 + 5] = ar
     return reachable
 
 
-def _upper(g: _Geom, q_upper: Mapping[str, float] | ArrayLike | None) -> list[float]:
-    if q_upper is None:
-        return g.default_q.copy()
+@_jit
+def _solve_legs(
+    c: FloatArray, lo: FloatArray, hi: FloatArray, q: FloatArray,
+    pb: Vec, rb: Mat, pl: Vec, fl: Mat, pr: Vec, fr: Mat,
+) -> tuple[int, bool]:
+    """Both legs into ``q`` (its pelvis joints given), clipped: ``(clipped bits, reachable)``
+    (an unreachable leg's knee counts as clipped)."""
+    rp, hip_l, hip_r = _pelvis(c, pb, rb, q[0], q[1])
+    ok_l = _leg_ik(c, q, _IL, rp, hip_l, pl, fl)
+    ok_r = _leg_ik(c, q, _IR, rp, hip_r, pr, fr)
+    clipped = _clip(q, _LEG_JOINT_IDX, lo, hi)
+    if not ok_l:
+        clipped |= 1 << (_IL + 3)
+    if not ok_r:
+        clipped |= 1 << (_IR + 3)
+    return clipped, ok_l and ok_r
+
+
+def _upper(g: _Geom, q_upper: Mapping[str, float] | ArrayLike) -> FloatArray:
+    """The joint vector of the default pose with the upper-body joints of ``q_upper``."""
+    q = g.default_q.copy()
     if isinstance(q_upper, Mapping):
-        q = g.default_q.copy()
         for name, v in q_upper.items():
             i = _NAME_IDX.get(name)
             if i is None or i in _LEG_IDX:
@@ -295,24 +324,9 @@ def _upper(g: _Geom, q_upper: Mapping[str, float] | ArrayLike | None) -> list[fl
     arr = np.asarray(q_upper, dtype=float)
     if arr.shape != (N_JOINTS,):
         raise ValueError(f"q_upper must be a mapping or a ({N_JOINTS},) vector, got {arr.shape}")
-    full = arr.tolist()
-    q = [0.0] * N_JOINTS
-    for i in _UPPER_IDX:
-        q[i] = full[i]
+    q[:] = 0.0
+    q[_UPPER_IDX] = arr[_UPPER_IDX]
     return q
-
-
-def _clip(
-    q: list[float], idx: Sequence[int], lo: list[float], hi: list[float], limited: list[int]
-) -> None:
-    """Clip ``q[i]`` for ``i`` in ``idx`` into ``[lo[i], hi[i]]``; append the clipped ``i``."""
-    for i in idx:
-        if q[i] < lo[i]:
-            q[i] = lo[i]
-            limited.append(i)
-        elif q[i] > hi[i]:
-            q[i] = hi[i]
-            limited.append(i)
 
 
 def solve(
@@ -345,39 +359,36 @@ def solve(
     ankle on the hip-ankle line at the nearest reachable distance, and clears
     ``reachable``.
     """
-    body_pos, body_rot = _vec(body_pos), _mat(body_rot)
-    left_foot_pos, left_foot_rot = _vec(left_foot_pos), _mat(left_foot_rot)
-    right_foot_pos, right_foot_rot = _vec(right_foot_pos), _mat(right_foot_rot)
     g = _geom(params)
-    lo, hi = g.lo, g.hi
-    limited: list[int] = []
     if q_upper is None:
         q = g.default_q.copy()  # its upper-body joints are inside their ranges
+        clipped = 0
     else:
         q = _upper(g, q_upper)
-        _clip(q, _UPPER_IDX, lo, hi, limited)
-    q[_ITL] = float(toe_left)
-    q[_ITR] = float(toe_right)
-    rp, hip_l, hip_r = _pelvis(g, body_pos, body_rot, q[0], q[1])
-    il, ir = _IL, _IR
-    ok_l = _leg_ik(g, q, il, rp, hip_l, left_foot_pos, left_foot_rot)
-    ok_r = _leg_ik(g, q, ir, rp, hip_r, right_foot_pos, right_foot_rot)
-    if not ok_l:
-        limited.append(il + 3)
-    if not ok_r:
-        limited.append(ir + 3)
-    _clip(q, _LEG_JOINT_IDX, lo, hi, limited)
-    names = tuple(JOINT_NAMES[i] for i in sorted(set(limited))) if limited else ()
-    return IKResult(np.array(q), bool(limited), names, ok_l and ok_r)
+        clipped = _clip(q, _UPPER_IDX, g.lo, g.hi)
+    q[_ITL] = toe_left
+    q[_ITR] = toe_right
+    legs, reachable = _solve_legs(
+        g.consts, g.lo, g.hi, q, _vec(body_pos), _mat(body_rot), _vec(left_foot_pos),
+        _mat(left_foot_rot), _vec(right_foot_pos), _mat(right_foot_rot),
+    )  # fmt: skip
+    clipped |= legs
+    if not clipped:
+        return IKResult(q, False, (), reachable)
+    names = tuple(n for i, n in enumerate(JOINT_NAMES) if clipped >> i & 1)
+    return IKResult(q, True, names, reachable)
 
 
 # --- forward kinematics ---------------------------------------------------------------
 
 
-def _leg_fk(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec) -> tuple[Mat, Vec, Mat, Vec, Mat]:
+@_jit
+def _leg_chain(
+    c: FloatArray, q: FloatArray, i0: int, rp: Mat, hip: Vec
+) -> tuple[Mat, Vec, Mat, Vec, Mat]:
     """Thigh rotation, knee, shank rotation, ankle, foot rotation of one leg."""
     rt = _mul_ry(_mul_rx(_mul_rz(rp, q[i0]), q[i0 + 1]), q[i0 + 2])
-    l1, l2 = g.l1, g.l2
+    l1, l2 = c[_L1], c[_L2]
     knee = (hip[0] - l1 * rt[2], hip[1] - l1 * rt[5], hip[2] - l1 * rt[8])
     rs = _mul_ry(rt, q[i0 + 3])
     ankle = (knee[0] - l2 * rs[2], knee[1] - l2 * rs[5], knee[2] - l2 * rs[8])
@@ -385,14 +396,24 @@ def _leg_fk(g: _Geom, q: list[float], i0: int, rp: Mat, hip: Vec) -> tuple[Mat, 
     return rt, knee, rs, ankle, rf
 
 
-def _q_list(q: ArrayLike) -> list[float]:
-    if type(q) is list:
-        ql: list[float] = q
-    else:
-        ql = np.asarray(q, dtype=float).tolist()
-    if len(ql) != N_JOINTS:
-        raise ValueError(f"q must have {N_JOINTS} entries, got {len(ql)}")
-    return ql
+@_jit
+def _feet(c: FloatArray, q: FloatArray, pb: Vec, rb: Mat) -> tuple[Vec, Mat, Vec, Mat]:
+    """Both ankle points and sole rotations."""
+    rp, hip_l, hip_r = _pelvis(c, pb, rb, q[0], q[1])
+    left = _leg_chain(c, q, _IL, rp, hip_l)
+    right = _leg_chain(c, q, _IR, rp, hip_r)
+    return left[3], left[4], right[3], right[4]
+
+
+@_jit
+def _frames(
+    c: FloatArray, q: FloatArray, pb: Vec, rb: Mat
+) -> tuple[Mat, Vec, tuple[Mat, Vec, Mat, Vec, Mat], Vec, tuple[Mat, Vec, Mat, Vec, Mat]]:
+    """Pelvis rotation, then each leg's hip point and chain (:func:`_leg_chain`)."""
+    rp, hip_l, hip_r = _pelvis(c, pb, rb, q[0], q[1])
+    return (
+        rp, hip_l, _leg_chain(c, q, _IL, rp, hip_l), hip_r, _leg_chain(c, q, _IR, rp, hip_r)
+    )
 
 
 class FeetPose(NamedTuple):
@@ -411,11 +432,7 @@ def forward_feet(
 
     ``q`` is the 24-joint vector; ``body_pos``/``body_rot`` the ``upper_body`` pose.
     """
-    g = _geom(params)
-    ql = _q_list(q)
-    rp, hip_l, hip_r = _pelvis(g, _vec(body_pos), _mat(body_rot), ql[0], ql[1])
-    _, _, _, al, fl = _leg_fk(g, ql, _IL, rp, hip_l)
-    _, _, _, ar, fr = _leg_fk(g, ql, _IR, rp, hip_r)
+    al, fl, ar, fr = _feet(_geom(params).consts, _q_array(q), _vec(body_pos), _mat(body_rot))
     return FeetPose(al, fl, ar, fr)
 
 
@@ -430,16 +447,19 @@ class LegFrames(NamedTuple):
     foot_rot: FloatArray
 
 
+def _np_mat(m: Mat) -> FloatArray:
+    return np.array(m).reshape(3, 3)
+
+
 def leg_frames(
     params: RobotParams, q: ArrayLike, body_pos: ArrayLike, body_rot: ArrayLike
 ) -> tuple[FloatArray, LegFrames, LegFrames]:
     """Pelvis rotation and both legs' frames ``(R_pelvis, left, right)`` in the world."""
-    g = _geom(params)
-    ql = _q_list(q)
-    rp, hip_l, hip_r = _pelvis(g, _vec(body_pos), _mat(body_rot), ql[0], ql[1])
+    rp, hip_l, chain_l, hip_r, chain_r = _frames(
+        _geom(params).consts, _q_array(q), _vec(body_pos), _mat(body_rot)
+    )
     out = []
-    for side, hip in ((LEFT, hip_l), (RIGHT, hip_r)):
-        rt, knee, rs, ankle, rf = _leg_fk(g, ql, _I_HIP_YAW[side], rp, hip)
+    for hip, (rt, knee, rs, ankle, rf) in ((hip_l, chain_l), (hip_r, chain_r)):
         out.append(
             LegFrames(
                 np.array(hip), _np_mat(rt), np.array(knee), _np_mat(rs), np.array(ankle),
