@@ -6,6 +6,10 @@ measured ZMP and normal forces, the whole-body centre of mass and the upper-body
 inclination. It never reads the simulator: the kinematics is :func:`eventwalk.control.ik.
 forward_feet` (closed form) and the CoM comes from the controller's *own* copy of the MuJoCo
 model (``compile_model(params)``, ``mj_kinematics`` on a private ``MjData``, about 3 us).
+The scalar maths of a cycle (the anchored kinematics, the wrenches, CoPs and ZMP) is
+compiled by numba (:data:`~eventwalk.control.kinematics.jit`): two compiled calls and one
+``mj_kinematics`` per :meth:`StateEstimator.update`; the public functions below call the
+same compiled kernels.
 
 The foot's own weight hangs in each F/T reading; in static balance of the bodies below the
 sensor (mass ``m`` at ``c``) the ground's wrench about the sensor point ``p_s`` is, in the
@@ -32,11 +36,11 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike
 
-from eventwalk.control.ik import forward_feet
-from eventwalk.control.kinematics import Rows9, quat_to_rows
+from eventwalk.control.ik import _feet, _geom, _q_array
+from eventwalk.control.kinematics import Rows9, jit, quat_to_rows
 from eventwalk.records import SensorRecord, Wrench
 from eventwalk.robot.params import N_JOINTS, RobotParams
-from eventwalk.types import GRAVITY, LEFT, RIGHT, SIDES, Side
+from eventwalk.types import GRAVITY, LEFT, RIGHT, SIDES, FloatArray, Side
 
 Stance = Side | Literal["both"]
 """The feet taken as fixed: a :class:`~eventwalk.types.Side` or ``"both"``."""
@@ -80,6 +84,13 @@ def _floats(a: ArrayLike) -> list[float]:
     return list(np.asarray(a, dtype=float).tolist())
 
 
+def _array(a: ArrayLike) -> FloatArray:
+    """``a`` as a float64 array (a float64 array passes through)."""
+    if type(a) is np.ndarray and a.dtype is _F64:
+        return a
+    return np.asarray(a, dtype=float)
+
+
 def _rows(rot: ArrayLike) -> Rows9:
     """A rotation as a row-major 9-tuple (a 9-tuple passes through)."""
     if type(rot) is tuple and len(rot) == 9:
@@ -95,11 +106,11 @@ def _vec3(p: ArrayLike) -> Vec3:
     return (x, y, z)
 
 
-def world_wrench(rot: ArrayLike, wrench: Wrench) -> WorldWrench:
-    """The sensor-frame reading rotated into the world (``rot``: the sensor frame's)."""
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = _rows(rot)
-    fx, fy, fz = _floats(wrench.force)
-    tx, ty, tz = _floats(wrench.torque)
+@jit
+def _world_wrench(r: Rows9, f: FloatArray, t: FloatArray) -> WorldWrench:
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = r
+    fx, fy, fz = f[0], f[1], f[2]
+    tx, ty, tz = t[0], t[1], t[2]
     return WorldWrench(
         r00 * fx + r01 * fy + r02 * fz,
         r10 * fx + r11 * fy + r12 * fz,
@@ -109,16 +120,29 @@ def world_wrench(rot: ArrayLike, wrench: Wrench) -> WorldWrench:
     )
 
 
+def world_wrench(rot: ArrayLike, wrench: Wrench) -> WorldWrench:
+    """The sensor-frame reading rotated into the world (``rot``: the sensor frame's)."""
+    return _world_wrench(_rows(rot), _array(wrench.force), _array(wrench.torque))
+
+
+@jit
+def _compensate(w: WorldWrench, p_sensor: Vec3, com: XY, weight: float) -> WorldWrench:
+    rx, ry = com[0] - p_sensor[0], com[1] - p_sensor[1]
+    return WorldWrench(w.fx, w.fy, w.fz + weight, w.tx + ry * weight, w.ty - rx * weight)
+
+
 def compensate_foot_weight(
     w: WorldWrench, p_sensor: XY | Vec3, com: XY, weight: float
 ) -> WorldWrench:
     """The ground's wrench on the foot from a reading that includes the weight ``weight``
     [N] of the bodies below the sensor, their CoM at ``com`` (module docstring; the foot's
     acceleration is neglected)."""
-    rx, ry = com[0] - p_sensor[0], com[1] - p_sensor[1]
-    return WorldWrench(w.fx, w.fy, w.fz + weight, w.tx + ry * weight, w.ty - rx * weight)
+    w = WorldWrench(*(float(v) for v in w))
+    return _compensate(w, (float(p_sensor[0]), float(p_sensor[1]), 0.0),
+                       (float(com[0]), float(com[1])), float(weight))  # fmt: skip
 
 
+@jit
 def _cop(ps: Vec3, w: WorldWrench, ground_z: float) -> XY:
     """CoP on ``z = ground_z`` of a world wrench at ``ps``; needs ``f_z != 0``."""
     d = ps[2] - ground_z
@@ -144,23 +168,25 @@ def foot_cop(
     w = world_wrench(rot, wrench)
     if w.fz < min_force:
         return _NAN2, w.fz
-    return _cop(_vec3(p_sensor), w, ground_z), w.fz
+    return _cop(_vec3(p_sensor), w, float(ground_z)), w.fz
 
 
+@jit
 def _zmp(
     ps_l: Vec3, w_l: WorldWrench, ps_r: Vec3, w_r: WorldWrench, ground_z: float,
     min_force: float,
 ) -> tuple[XY, XY, XY, float]:
     """``(zmp, cop_l, cop_r, fz_total)`` with the force guard."""
+    nan2 = (math.nan, math.nan)
     fl, fr = w_l.fz, w_r.fz
-    cop_l = _cop(ps_l, w_l, ground_z) if fl >= min_force else _NAN2
-    cop_r = _cop(ps_r, w_r, ground_z) if fr >= min_force else _NAN2
+    cop_l = _cop(ps_l, w_l, ground_z) if fl >= min_force else nan2
+    cop_r = _cop(ps_r, w_r, ground_z) if fr >= min_force else nan2
     sx = sy = fz = 0.0
     if fl >= min_force:
         sx, sy, fz = fl * cop_l[0], fl * cop_l[1], fl
     if fr >= min_force:
         sx, sy, fz = sx + fr * cop_r[0], sy + fr * cop_r[1], fz + fr
-    zmp = (sx / fz, sy / fz) if fz >= min_force else _NAN2
+    zmp = (sx / fz, sy / fz) if fz >= min_force else nan2
     return zmp, cop_l, cop_r, fz
 
 
@@ -177,7 +203,7 @@ def zmp_from_wrenches(
     """
     zmp, _, _, fz = _zmp(
         _vec3(p_sensor_l), world_wrench(rot_l, wrench_l),
-        _vec3(p_sensor_r), world_wrench(rot_r, wrench_r), ground_z, min_force,
+        _vec3(p_sensor_r), world_wrench(rot_r, wrench_r), float(ground_z), float(min_force),
     )
     return zmp, fz
 
@@ -229,13 +255,14 @@ class Estimate(NamedTuple):
         return self.ankle_left if side is LEFT else self.ankle_right
 
 
-class _Subtree(NamedTuple):
-    """The bodies below one F/T sensor: rows in ``xipos[rows]``, masses, total weight."""
+class _Below(NamedTuple):
+    """The bodies below each F/T sensor (the foot's subtree: foot and toe), left row first:
+    their ``xipos`` rows, masses, the total mass and weight per foot."""
 
-    rows: tuple[int, ...]
-    masses: tuple[float, ...]
-    mass: float
-    weight: float
+    rows: np.ndarray
+    masses: FloatArray
+    mass: FloatArray
+    weight: FloatArray
 
 
 class StateEstimator:
@@ -273,20 +300,16 @@ class StateEstimator:
         self._total_mass = float(self._mass.sum())
         gravity = float(-model.opt.gravity[2]) or GRAVITY
         self._ft_drop = params.ankle_height - params.ft_sensor_height
-        # the bodies below each F/T sensor (the foot's subtree: foot and toe), as rows of
-        # one slice of ``xipos`` over both feet
-        ids = {
-            s: [b for b in range(model.nbody) if _in_subtree(model, b, model.body(f"{s}_foot").id)]
+        ids = [
+            [b for b in range(model.nbody) if _in_subtree(model, b, model.body(f"{s}_foot").id)]
             for s in SIDES
-        }
-        flat = [b for s in SIDES for b in ids[s]]
-        lo = min(flat, default=0)
-        self._rows_below = slice(lo, max(flat, default=-1) + 1)
-        self._below: dict[Side, _Subtree] = {}
-        for s in SIDES:
-            masses = tuple(float(self._mass[b]) for b in ids[s])
-            m = sum(masses)
-            self._below[s] = _Subtree(tuple(b - lo for b in ids[s]), masses, m, m * gravity)
+        ]
+        if len(ids[0]) != len(ids[1]):
+            raise ValueError("the feet's subtrees differ in their number of bodies")
+        masses = self._mass[ids]
+        mass = masses.sum(axis=1)
+        self._below = _Below(np.array(ids), masses, mass, mass * gravity)
+        self._ik_consts = _geom(params).consts
         self._qpos = self.data.qpos
         self._xipos = self.data.xipos
 
@@ -307,16 +330,6 @@ class StateEstimator:
         qpos[7:] = q
         mujoco.mj_kinematics(self.model, self.data)
 
-    def _subtree_com(self, side: Side, xi: list[list[float]]) -> XY:
-        """The CoM (x, y) of the bodies below a sensor, ``xi`` the rows ``xipos[_rows_below]``."""
-        sub = self._below[side]
-        cx = cy = 0.0
-        for r, mb in zip(sub.rows, sub.masses, strict=True):
-            x, y, _ = xi[r]
-            cx += mb * x
-            cy += mb * y
-        return cx / sub.mass, cy / sub.mass
-
     def update(
         self,
         sensors: SensorRecord,
@@ -334,63 +347,105 @@ class StateEstimator:
             ground_z: the plane of the ZMP; default the stance anchors' mean height less
                 ``ankle_height`` (the sole bottom of a flat stance foot).
         """
-        p = self.params
         qw, qx, qy, qz = _floats(sensors.imu_quat)
         n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
         if not n > 1e-9:
             raise ValueError(f"invalid IMU quaternion {sensors.imu_quat!r}")
         quat = (qw / n, qx / n, qy / n, qz / n)
-        rot = quat_to_rows(*quat)
-        q = sensors.q
-        if type(q) is not np.ndarray or q.dtype is not _F64:
-            q = np.asarray(q, dtype=float)
-        if q.shape != (N_JOINTS,):
-            raise ValueError(f"sensors.q has shape {q.shape}, expected ({N_JOINTS},)")
-        al, rl, ar, rr = forward_feet(p, q, (0.0, 0.0, 0.0), rot)  # base at the origin
+        q = _q_array(sensors.q)
         if stance == LEFT:
-            x, y, z = _vec3(stance_anchor[LEFT])
-            base = (x - al[0], y - al[1], z - al[2])
+            code, anchor_l = 0, _vec3(stance_anchor[LEFT])
+            anchor_r = anchor_l
         elif stance == RIGHT:
-            x, y, z = _vec3(stance_anchor[RIGHT])
-            base = (x - ar[0], y - ar[1], z - ar[2])
+            code, anchor_r = 1, _vec3(stance_anchor[RIGHT])
+            anchor_l = anchor_r
         elif stance == "both":
-            x, y, zl = _vec3(stance_anchor[LEFT])
-            x2, y2, zr = _vec3(stance_anchor[RIGHT])
-            base = (
-                0.5 * (x - al[0] + x2 - ar[0]),
-                0.5 * (y - al[1] + y2 - ar[1]),
-                0.5 * (zl - al[2] + zr - ar[2]),
-            )
-            z = 0.5 * (zl + zr)
+            code, anchor_l, anchor_r = 2, _vec3(stance_anchor[LEFT]), _vec3(stance_anchor[RIGHT])
         else:
             raise ValueError(f"stance must be 'l', 'r' or 'both', got {stance!r}")
-        gz = z - p.ankle_height if ground_z is None else float(ground_z)
-        bx, by, bz = base
-        ankle_l = (bx + al[0], by + al[1], bz + al[2])
-        ankle_r = (bx + ar[0], by + ar[1], bz + ar[2])
-        h = self._ft_drop
-        ft_l = (ankle_l[0] - h * rl[2], ankle_l[1] - h * rl[5], ankle_l[2] - h * rl[8])
-        ft_r = (ankle_r[0] - h * rr[2], ankle_r[1] - h * rr[5], ankle_r[2] - h * rr[8])
+        rot, base, z, ankle_l, rl, ft_l, ankle_r, rr, ft_r = _anchored(
+            self._ik_consts, q, quat, code, anchor_l, anchor_r, self._ft_drop
+        )
+        gz = z - self.params.ankle_height if ground_z is None else float(ground_z)
         com = self.com(q, base, quat)
-        w_l = world_wrench(rl, sensors.ft_left)
-        w_r = world_wrench(rr, sensors.ft_right)
-        if self.compensate:
-            xi = self._xipos[self._rows_below].tolist()
-            w_l = compensate_foot_weight(
-                w_l, ft_l, self._subtree_com(LEFT, xi), self._below[LEFT].weight
-            )
-            w_r = compensate_foot_weight(
-                w_r, ft_r, self._subtree_com(RIGHT, xi), self._below[RIGHT].weight
-            )
-        zmp, cop_l, cop_r, fz = _zmp(ft_l, w_l, ft_r, w_r, gz, self.min_force)
+        b = self._below
+        ftl, ftr = sensors.ft_left, sensors.ft_right
+        fz_l, fz_r, zmp, cop_l, cop_r, fz = _measure(
+            rl, _array(ftl.force), _array(ftl.torque), ft_l,
+            rr, _array(ftr.force), _array(ftr.torque), ft_r,
+            self._xipos, b.rows, b.masses, b.mass, b.weight if self.compensate else None,
+            gz, self.min_force,
+        )  # fmt: skip
         r20, r21, r22 = rot[6], rot[7], rot[8]
         return Estimate(
             float(sensors.t), base, rot, quat, ankle_l, ankle_r, rl, rr, ft_l, ft_r,
-            zmp, cop_l, cop_r, w_l.fz, w_r.fz, fz, gz, com,
+            zmp, cop_l, cop_r, fz_l, fz_r, fz, gz, com,
             math.degrees(math.atan2(r21, r22)),
             math.degrees(math.atan2(-r20, math.hypot(r21, r22))),
             str(stance),
         )  # fmt: skip
+
+
+@jit
+def _anchored(
+    c: FloatArray, q: FloatArray, quat: tuple[float, float, float, float], stance: int,
+    anchor_l: Vec3, anchor_r: Vec3, ft_drop: float,
+) -> tuple[Rows9, Vec3, float, Vec3, Rows9, Vec3, Vec3, Rows9, Vec3]:
+    """The base placed so that the stance feet (0 left, 1 right, 2 both: their mean) sit at
+    their anchors: ``(R_base, base, anchor height, ankle_l, R_l, F/T point l, ankle_r, R_r,
+    F/T point r)``."""
+    rot = quat_to_rows(quat[0], quat[1], quat[2], quat[3])
+    al, rl, ar, rr = _feet(c, q, (0.0, 0.0, 0.0), rot)  # the base at the origin
+    if stance == 0:
+        x, y, z = anchor_l
+        base = (x - al[0], y - al[1], z - al[2])
+    elif stance == 1:
+        x, y, z = anchor_r
+        base = (x - ar[0], y - ar[1], z - ar[2])
+    else:
+        x, y, zl = anchor_l
+        x2, y2, zr = anchor_r
+        base = (
+            0.5 * (x - al[0] + x2 - ar[0]),
+            0.5 * (y - al[1] + y2 - ar[1]),
+            0.5 * (zl - al[2] + zr - ar[2]),
+        )
+        z = 0.5 * (zl + zr)
+    bx, by, bz = base
+    ankle_l = (bx + al[0], by + al[1], bz + al[2])
+    ankle_r = (bx + ar[0], by + ar[1], bz + ar[2])
+    h = ft_drop
+    ft_l = (ankle_l[0] - h * rl[2], ankle_l[1] - h * rl[5], ankle_l[2] - h * rl[8])
+    ft_r = (ankle_r[0] - h * rr[2], ankle_r[1] - h * rr[5], ankle_r[2] - h * rr[8])
+    return rot, base, z, ankle_l, rl, ft_l, ankle_r, rr, ft_r
+
+
+@jit
+def _subtree_xy(xipos: FloatArray, rows: np.ndarray, masses: FloatArray, mass: float) -> XY:
+    """The CoM (x, y) of the bodies ``rows`` of ``xipos``."""
+    cx = cy = 0.0
+    for k in range(len(rows)):
+        cx += masses[k] * xipos[rows[k], 0]
+        cy += masses[k] * xipos[rows[k], 1]
+    return cx / mass, cy / mass
+
+
+@jit
+def _measure(
+    rl: Rows9, f_l: FloatArray, t_l: FloatArray, ft_l: Vec3,
+    rr: Rows9, f_r: FloatArray, t_r: FloatArray, ft_r: Vec3,
+    xipos: FloatArray, rows: np.ndarray, masses: FloatArray, mass: FloatArray,
+    weight: FloatArray | None, ground_z: float, min_force: float,
+) -> tuple[float, float, XY, XY, XY, float]:
+    """``(fz_l, fz_r, zmp, cop_l, cop_r, fz_total)`` of the F/T readings, the weight of the
+    bodies below each sensor removed unless ``weight`` is None."""
+    w_l = _world_wrench(rl, f_l, t_l)
+    w_r = _world_wrench(rr, f_r, t_r)
+    if weight is not None:
+        w_l = _compensate(w_l, ft_l, _subtree_xy(xipos, rows[0], masses[0], mass[0]), weight[0])
+        w_r = _compensate(w_r, ft_r, _subtree_xy(xipos, rows[1], masses[1], mass[1]), weight[1])
+    zmp, cop_l, cop_r, fz = _zmp(ft_l, w_l, ft_r, w_r, ground_z, min_force)
+    return w_l.fz, w_r.fz, zmp, cop_l, cop_r, fz
 
 
 def _in_subtree(model: mujoco.MjModel, body: int, root: int) -> bool:

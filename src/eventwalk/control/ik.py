@@ -23,9 +23,10 @@ yaw comes from ``atan2`` and stays near 0 for straight walking, so the solution 
 continuous.
 
 The kinematics proper (pelvis, one leg's IK, one leg's chain of frames, the range clip) is
-scalar ``math`` on float tuples compiled once by numba (``cache=True``: a fresh process
-loads the compiled code); :func:`solve`, :func:`forward_feet` and :func:`leg_frames` make
-one compiled call each. ``benchmarks/bench_ik.py`` times them.
+scalar ``math`` on float tuples, compiled once by numba
+(:data:`~eventwalk.control.kinematics.jit`: a fresh process loads the cached machine code);
+:func:`solve`, :func:`forward_feet` and :func:`leg_frames` make one compiled call each.
+``benchmarks/bench_ik.py`` times them.
 """
 
 from __future__ import annotations
@@ -35,10 +36,10 @@ from collections.abc import Mapping, Sequence
 from math import acos, atan2, cos, sin, sqrt
 from typing import NamedTuple
 
-import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
+from eventwalk.control.kinematics import jit
 from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, N_JOINTS, RobotParams
 from eventwalk.types import FloatArray
 
@@ -75,9 +76,6 @@ _UPPER_IDX = np.array([i for i in range(N_JOINTS) if i not in _LEG_IDX])
 _NAME_IDX = {n: i for i, n in enumerate(JOINT_NAMES)}
 # the entries of ``_Geom.consts``
 _L1, _L2, _HALF_SPACING, _PELVIS_TO_HIP, _KNEE_LO, _KNEE_HI, _COS_KNEE_LO, _COS_KNEE_HI = range(8)
-
-_jit = numba.njit(cache=True)
-"""Compiled once (and cached on disk); IEEE arithmetic as in Python (no fast-math)."""
 
 
 class IKResult(NamedTuple):
@@ -169,7 +167,7 @@ def _q_array(q: ArrayLike) -> FloatArray:
 # --- compiled scalar kernels (row-major 9-tuples) ---------------------------------------
 
 
-@_jit
+@jit
 def _mul_rz(m: Mat, a: float) -> Mat:
     """``m @ Rz(a)``."""
     c, s = cos(a), sin(a)
@@ -181,7 +179,7 @@ def _mul_rz(m: Mat, a: float) -> Mat:
     )  # fmt: skip
 
 
-@_jit
+@jit
 def _mul_rx(m: Mat, a: float) -> Mat:
     """``m @ Rx(a)``."""
     c, s = cos(a), sin(a)
@@ -193,7 +191,7 @@ def _mul_rx(m: Mat, a: float) -> Mat:
     )  # fmt: skip
 
 
-@_jit
+@jit
 def _mul_ry(m: Mat, a: float) -> Mat:
     """``m @ Ry(a)``."""
     c, s = cos(a), sin(a)
@@ -205,7 +203,7 @@ def _mul_ry(m: Mat, a: float) -> Mat:
     )  # fmt: skip
 
 
-@_jit
+@jit
 def _pelvis(c: FloatArray, pb: Vec, rb: Mat, q_pyaw: float, q_proll: float) -> tuple[Mat, Vec, Vec]:
     """Pelvis rotation ``R_body Rz(pelvis_yaw) Rx(pelvis_roll)`` and the world positions of
     the left and right hip points."""
@@ -219,7 +217,7 @@ def _pelvis(c: FloatArray, pb: Vec, rb: Mat, q_pyaw: float, q_proll: float) -> t
     return rp, hip_l, hip_r
 
 
-@_jit
+@jit
 def _clip(q: FloatArray, idx: np.ndarray, lo: FloatArray, hi: FloatArray) -> int:
     """Clip ``q[i]`` for ``i`` in ``idx`` into ``[lo[i], hi[i]]``; the clipped ``i`` as bits."""
     clipped = 0
@@ -236,7 +234,7 @@ def _clip(q: FloatArray, idx: np.ndarray, lo: FloatArray, hi: FloatArray) -> int
 # --- inverse kinematics ---------------------------------------------------------------
 
 
-@_jit
+@jit
 def _leg_ik(c: FloatArray, q: FloatArray, i0: int, rp: Mat, hip: Vec, pa: Vec, f: Mat) -> bool:
     """One leg's six joints into ``q[i0:i0+6]`` (unclipped except the knee); reachable?"""
     l1, l2 = c[_L1], c[_L2]
@@ -293,7 +291,7 @@ def _leg_ik(c: FloatArray, q: FloatArray, i0: int, rp: Mat, hip: Vec, pa: Vec, f
     return reachable
 
 
-@_jit
+@jit
 def _solve_legs(
     c: FloatArray, lo: FloatArray, hi: FloatArray, q: FloatArray,
     pb: Vec, rb: Mat, pl: Vec, fl: Mat, pr: Vec, fr: Mat,
@@ -382,7 +380,7 @@ def solve(
 # --- forward kinematics ---------------------------------------------------------------
 
 
-@_jit
+@jit
 def _leg_chain(
     c: FloatArray, q: FloatArray, i0: int, rp: Mat, hip: Vec
 ) -> tuple[Mat, Vec, Mat, Vec, Mat]:
@@ -396,7 +394,7 @@ def _leg_chain(
     return rt, knee, rs, ankle, rf
 
 
-@_jit
+@jit
 def _feet(c: FloatArray, q: FloatArray, pb: Vec, rb: Mat) -> tuple[Vec, Mat, Vec, Mat]:
     """Both ankle points and sole rotations."""
     rp, hip_l, hip_r = _pelvis(c, pb, rb, q[0], q[1])
@@ -405,7 +403,7 @@ def _feet(c: FloatArray, q: FloatArray, pb: Vec, rb: Mat) -> tuple[Vec, Mat, Vec
     return left[3], left[4], right[3], right[4]
 
 
-@_jit
+@jit
 def _frames(
     c: FloatArray, q: FloatArray, pb: Vec, rb: Mat
 ) -> tuple[Mat, Vec, tuple[Mat, Vec, Mat, Vec, Mat], Vec, tuple[Mat, Vec, Mat, Vec, Mat]]:

@@ -6,13 +6,16 @@ Conventions (see :mod:`eventwalk.robot.params`): right-handed rotations, column 
 ``R = rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)``: roll about x, pitch about y, yaw about z.
 
 Everything here is scalar ``math`` work plus one array construction, which is several
-times faster than NumPy's vectorised routines on 3x3 data.
+times faster than NumPy's vectorised routines on 3x3 data; the row-major cores
+(:func:`rpy_to_rows`, :func:`quat_to_rows`) are compiled by numba, so the compiled kernels of
+:mod:`eventwalk.control.estimation` call them too.
 """
 
 from __future__ import annotations
 
 import math
 
+import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -20,6 +23,10 @@ from eventwalk.types import FloatArray
 
 Rows9 = tuple[float, float, float, float, float, float, float, float, float]
 """A 3x3 matrix as 9 floats, row-major."""
+
+jit = numba.njit(cache=True)
+"""The control loop's compiled scalar kernels: nopython mode, IEEE arithmetic as in Python
+(no fast-math), compiled once and cached on disk (a fresh process loads the machine code)."""
 
 __all__ = [
     "matrix_to_quat",
@@ -54,6 +61,7 @@ def rot_z(a: float) -> FloatArray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
+@jit
 def rpy_to_rows(roll: float, pitch: float, yaw: float) -> Rows9:
     """``rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)`` as 9 floats, row-major: the scalar core of
     :func:`rpy_to_matrix`."""
@@ -97,6 +105,7 @@ def _rpy(
     return math.atan2(r21, r22), pitch, math.atan2(r10, r00)
 
 
+@jit
 def quat_to_rows(w: float, x: float, y: float, z: float) -> Rows9:
     """The rotation matrix of quaternion ``(w, x, y, z)`` (normalised here) as 9 floats,
     row-major: the scalar core of :func:`quat_to_matrix`."""
