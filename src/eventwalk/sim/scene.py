@@ -5,7 +5,8 @@ The world geoms (``ground``, ``terrain_{i}``) have class ``world``: ``contype=0
 conaffinity=1``, so only robot-versus-world contacts exist, and contact priority 1, so a
 contact takes the world geom's friction (the terrain box's own) and the contact softness
 ``solref = (contact_timeconst, contact_dampratio)``, ``solimp = SOLIMP`` of the robot's
-parameters. The textures, the light and the off-screen buffer size are for the renderer.
+parameters. The constraint islands are off (one robot on static ground is one island). The
+textures, the light and the off-screen buffer size are for the renderer.
 """
 
 from __future__ import annotations
@@ -39,6 +40,11 @@ def build_scene(
     """The MJCF XML of the robot standing on the ground plane, plus the terrain boxes."""
     p = params
     root = robot_mjcf(p, physics_dt)
+    option = root.find("option")
+    assert option is not None
+    # one robot on static ground is one constraint island: finding islands costs time
+    # (about 1.5 us of a 28 us step) and changes no number
+    ET.SubElement(option, "flag", island="disable")
     vis = ET.Element("visual")
     ET.SubElement(vis, "global", offwidth="1920", offheight="1080")
     ET.SubElement(vis, "quality", shadowsize="2048")
