@@ -49,15 +49,20 @@ The ideal pattern is modified in three steps every control cycle:
    instead of letting it push the robot over. That yield is a response to early contact,
    so it is off (``swing_yield=False``) in the paper's ``normal`` mode, whose swing foot is
    purely position controlled ("without either EC or LC response", method.md §6.3).
+
+The laws are scalar code compiled by numba (:data:`~eventwalk.control.kinematics.jit`):
+:meth:`Stabilizer.update` is one compiled call that takes the gains, the last cycle's state
+and this cycle's records as plain tuples and returns the new state and the offsets.
 """
 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import NamedTuple, TypeVar
 
 from eventwalk.config import ControlConfig
-from eventwalk.types import GRAVITY, LEFT, RIGHT, SIDES, Side
+from eventwalk.control.kinematics import jit
+from eventwalk.types import GRAVITY, LEFT, RIGHT, Side
 
 XY = tuple[float, float]
 """A horizontal point or moment ``(x, y)``."""
@@ -115,14 +120,18 @@ class FootOffsets(NamedTuple):
         return self.left if side is LEFT else self.right
 
 
+@jit
+def _inclination_moment(inc: Inclination, kp: float, kd: float) -> XY:
+    roll, pitch, roll_rate, pitch_rate = inc
+    return -kp * roll - kd * roll_rate, -kp * pitch - kd * pitch_rate
+
+
 def inclination_moment(inc: Inclination, cfg: ControlConfig) -> XY:
     """The correcting moment ``dT = (dT_x, dT_y)`` of the inclination control [N m]."""
-    return (
-        -cfg.incl_kp * inc.roll - cfg.incl_kd * inc.roll_rate,
-        -cfg.incl_kp * inc.pitch - cfg.incl_kd * inc.pitch_rate,
-    )
+    return _inclination_moment(_plain(inc), float(cfg.incl_kp), float(cfg.incl_kd))
 
 
+@jit
 def desired_foot_moment(share: float, d_moment: XY, cop_ref: XY, foot: XY, fz: float) -> XY:
     """Desired ground moment ``(T_x, T_y)`` on one foot about its ground point.
 
@@ -134,6 +143,13 @@ def desired_foot_moment(share: float, d_moment: XY, cop_ref: XY, foot: XY, fz: f
     return share * (d_moment[0] + dy * fz), share * (d_moment[1] - dx * fz)
 
 
+@jit
+def _clip_cop(cop: XY, foot: XY, back: float, front: float, side: float) -> XY:
+    dx = min(max(cop[0] - foot[0], -back), front)
+    dy = min(max(cop[1] - foot[1], -side), side)
+    return foot[0] + dx, foot[1] + dy
+
+
 def clip_cop(cop: XY, foot: XY, cfg: ControlConfig) -> XY:
     """A foot's reference CoP kept inside its sole (less a margin, ``cfg.cop_*``).
 
@@ -141,17 +157,154 @@ def clip_cop(cop: XY, foot: XY, cfg: ControlConfig) -> XY:
     so one foot's end of the ramp is outside it: the admittance would wind up against the
     sole's edge and tilt the robot.
     """
-    dx = min(max(cop[0] - foot[0], -cfg.cop_back), cfg.cop_front)
-    dy = min(max(cop[1] - foot[1], -cfg.cop_side), cfg.cop_side)
-    return foot[0] + dx, foot[1] + dy
+    return _clip_cop(
+        (float(cop[0]), float(cop[1])), (float(foot[0]), float(foot[1])),
+        float(cfg.cop_back), float(cfg.cop_front), float(cfg.cop_side),
+    )  # fmt: skip
 
 
+@jit
 def measured_foot_moment(fz: float, cop: XY, foot: XY) -> XY:
     """Measured ground moment ``(T_x, T_y)`` on a foot about its ground point, from its CoP
     (zero for an unloaded foot or an undefined CoP)."""
     if fz <= 0.0 or not (math.isfinite(cop[0]) and math.isfinite(cop[1])):
         return 0.0, 0.0
     return (cop[1] - foot[1]) * fz, -(cop[0] - foot[0]) * fz
+
+
+class _Gains(NamedTuple):
+    """The stabilizer's constants: :class:`ControlConfig`'s, ``K_S`` in use, the weight and
+    the control cycle (the compiled step takes them as a plain tuple)."""
+
+    incl_kp: float
+    incl_kd: float
+    torque_gain: float
+    torque_gain_roll: float
+    torque_tau: float
+    max_foot_rotation: float
+    cop_back: float
+    cop_front: float
+    cop_side: float
+    force_gain: float
+    force_tau: float
+    max_foot_dz_rate: float
+    max_foot_dz: float
+    touchdown_force: float
+    touchdown_speed: float
+    swing_gain: float
+    swing_release: float
+    weight: float
+    dt: float
+
+
+class _State(NamedTuple):
+    """What the stabilizer carries from one cycle to the next (a plain tuple for the
+    compiled step)."""
+
+    roll_left: float
+    pitch_left: float
+    roll_right: float
+    pitch_right: float
+    dz: float
+    dz_swing_left: float
+    dz_swing_right: float
+    share_left: float
+    share_right: float
+
+
+_Record = TypeVar("_Record", Inclination, FootTask)
+
+
+def _plain(record: _Record) -> _Record:
+    """``record`` as a plain tuple (numba takes a plain tuple faster than a NamedTuple; the
+    compiled code reads the fields by position)."""
+    return tuple(record)  # type: ignore[return-value]
+
+
+@jit
+def _admittance(g: tuple[float, ...], r_x: float, r_y: float, foot: FootTask, d_moment: XY) -> XY:
+    """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded."""
+    (_, _, torque_gain, torque_gain_roll, torque_tau, max_rotation, cop_back, cop_front,
+     cop_side, _, _, _, _, _, _, _, _, weight, dt) = g  # fmt: skip
+    force_controlled, contact, share, ground_xy, cop_ref, fz, cop = foot
+    decay = dt / torque_tau
+    r_x -= r_x * decay
+    r_y -= r_y * decay
+    if force_controlled and contact:
+        ref = _clip_cop(cop_ref, ground_xy, cop_back, cop_front, cop_side)
+        des_x, des_y = desired_foot_moment(share, d_moment, ref, ground_xy, weight)
+        meas_x, meas_y = measured_foot_moment(fz, cop, ground_xy)
+        # roll about x: a moment +x on the foot yields +x rotation, likewise y.
+        r_x += torque_gain_roll * (meas_x - des_x) * dt
+        r_y += torque_gain * (meas_y - des_y) * dt
+    lim = max_rotation
+    return min(max(r_x, -lim), lim), min(max(r_y, -lim), lim)
+
+
+@jit
+def _force_difference(
+    g: tuple[float, ...], dz: float, left: FootTask, right: FootTask, last_share: XY
+) -> float:
+    """``d(dz)/dt = K_F (dF_des - dF_meas) - dz / tau`` in double support, bounded in
+    speed and size, with the touchdown's minimum lowering speed."""
+    (_, _, _, _, _, _, _, _, _, force_gain, force_tau, max_dz_rate, max_dz, touchdown_force,
+     touchdown_speed, _, _, weight, dt) = g  # fmt: skip
+    dz -= dz * (dt / force_tau)
+    # in double support the normal-force difference is controlled whether or not a foot
+    # is sensed on the ground yet: an unloaded foot that should carry load is lowered
+    if left[0] and right[0]:
+        share_l, fz_l, share_r, fz_r = left[2], left[5], right[2], right[5]
+        df_des = (share_l - share_r) * weight
+        df_meas = fz_l - fz_r
+        # the admittance's speed is bounded (Lola's K_F ~ 1e-4 m/(N s) times its weight):
+        # small corrections are fast, large height differences are found slowly
+        rate = force_gain * (df_des - df_meas)
+        lim = max_dz_rate
+        dz += (lim if rate > lim else -lim if rate < -lim else rate) * dt
+        # touchdown: a foot taking the load (its share rising) that has not found the
+        # ground yet is lowered at least at touchdown_speed; the law above starts slowly
+        # because the desired load ramps up from zero (+dz lowers the left foot)
+        if share_l > last_share[0] and fz_l < touchdown_force:
+            dz += 1.0 * touchdown_speed * dt
+        if share_r > last_share[1] and fz_r < touchdown_force:
+            dz += -1.0 * touchdown_speed * dt
+    return min(max(dz, -max_dz), max_dz)
+
+
+@jit
+def _swing_lift(g: tuple[float, ...], z: float, foot: FootTask, both: bool) -> float:
+    """``d(dz_s)/dt = K_S F_s - dz_s / tau`` for a position-controlled foot that touches.
+
+    A swing foot that touches the ground early carries no load in the plan (share 0):
+    its height yields to the sensed force until the DSP begins; in double support the
+    lift is released (within ``swing_release`` s) and the force-difference law takes over.
+    """
+    (_, _, _, _, _, _, _, _, _, _, force_tau, _, max_dz, _, _, swing_gain, swing_release, _,
+     dt) = g  # fmt: skip
+    release = dt / (swing_release if both else force_tau)
+    z = z * (1.0 - release)
+    if not foot[0] and foot[1]:
+        z += swing_gain * max(foot[5], 0.0) * dt  # lift
+    return min(max(z, -max_dz), max_dz)
+
+
+@jit
+def _step(
+    g: tuple[float, ...], state: tuple[float, ...], inc: Inclination,
+    left: FootTask, right: FootTask,
+) -> tuple[tuple[float, ...], tuple[float, float, float, float, float, float]]:
+    """One control cycle (the three steps of the module docstring): the new state (as
+    :class:`_State`) and the offsets ``(roll, pitch, dz)`` left, then right."""
+    rl_x, rl_y, rr_x, rr_y, dz, sw_l, sw_r, share_l, share_r = state
+    d_moment = _inclination_moment(inc, g[0], g[1])
+    rl_x, rl_y = _admittance(g, rl_x, rl_y, left, d_moment)
+    rr_x, rr_y = _admittance(g, rr_x, rr_y, right, d_moment)
+    both = left[0] and right[0]
+    dz = _force_difference(g, dz, left, right, (share_l, share_r))
+    sw_l = _swing_lift(g, sw_l, left, both)
+    sw_r = _swing_lift(g, sw_r, right, both)
+    new = (rl_x, rl_y, rr_x, rr_y, dz, sw_l, sw_r, left[2], right[2])
+    return new, (rl_x, rl_y, -0.5 * dz + sw_l, rr_x, rr_y, 0.5 * dz + sw_r)
 
 
 class Stabilizer:
@@ -172,83 +325,31 @@ class Stabilizer:
         """``K_S`` in use: the config's, or 0 when the swing foot does not yield."""
         self.weight = total_mass * GRAVITY
         self.dt = dt
-        self.rot: dict[Side, XY] = {s: (0.0, 0.0) for s in SIDES}
+        gains = _Gains(
+            cfg.incl_kp, cfg.incl_kd, cfg.torque_gain, cfg.torque_gain_roll, cfg.torque_tau,
+            cfg.max_foot_rotation, cfg.cop_back, cfg.cop_front, cfg.cop_side, cfg.force_gain,
+            cfg.force_tau, cfg.max_foot_dz_rate, cfg.max_foot_dz, cfg.touchdown_force,
+            cfg.touchdown_speed, self.swing_gain, cfg.swing_release, self.weight, dt,
+        )  # fmt: skip
+        self._gains = tuple(float(v) for v in gains)
+        self._state: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5)
+
+    @property
+    def state(self) -> _State:
+        """The admittance's foot rotations [rad], the double support's force-difference
+        offset (``+dz`` lowers the left foot) [m], the early-touch lifts [m] and the last
+        cycle's load shares."""
+        return _State(*self._state)
+
+    @property
+    def rot(self) -> dict[Side, XY]:
         """Each foot's admittance rotation (roll, pitch) [rad]."""
-        self.dz = 0.0
-        """The double support's force-difference offset (``+dz`` lowers the left foot) [m]."""
-        self.dz_swing: dict[Side, float] = {s: 0.0 for s in SIDES}
-        """Each foot's early-touch lift [m]."""
-        self.last_share: dict[Side, float] = {s: 0.5 for s in SIDES}
+        st = self.state
+        return {LEFT: (st.roll_left, st.pitch_left), RIGHT: (st.roll_right, st.pitch_right)}
 
     def update(self, inc: Inclination, left: FootTask, right: FootTask) -> FootOffsets:
         """One control cycle: the three steps of the module docstring."""
-        feet = {LEFT: left, RIGHT: right}
-        d_moment = inclination_moment(inc, self.cfg)
-        for side, foot in feet.items():
-            self.rot[side] = self._admittance(self.rot[side], foot, d_moment)
-        both = left.force_controlled and right.force_controlled
-        self.dz = self._force_difference(left, right, both)
-        for side, foot in feet.items():
-            self.dz_swing[side] = self._swing_lift(self.dz_swing[side], foot, both)
-        return FootOffsets(
-            FootOffset(*self.rot[LEFT], -0.5 * self.dz + self.dz_swing[LEFT]),
-            FootOffset(*self.rot[RIGHT], 0.5 * self.dz + self.dz_swing[RIGHT]),
+        self._state, (a, b, c, d, e, f) = _step(
+            self._gains, self._state, _plain(inc), _plain(left), _plain(right)
         )
-
-    def _admittance(self, rot: XY, foot: FootTask, d_moment: XY) -> XY:
-        """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded."""
-        cfg, dt = self.cfg, self.dt
-        decay = dt / cfg.torque_tau
-        r_x, r_y = rot
-        r_x -= r_x * decay
-        r_y -= r_y * decay
-        if foot.force_controlled and foot.contact:
-            ref = clip_cop(foot.cop_ref, foot.ground_xy, cfg)
-            des_x, des_y = desired_foot_moment(
-                foot.share, d_moment, ref, foot.ground_xy, self.weight
-            )
-            meas_x, meas_y = measured_foot_moment(foot.fz, foot.cop, foot.ground_xy)
-            # roll about x: a moment +x on the foot yields +x rotation, likewise y.
-            r_x += cfg.torque_gain_roll * (meas_x - des_x) * dt
-            r_y += cfg.torque_gain * (meas_y - des_y) * dt
-        lim = cfg.max_foot_rotation
-        return min(max(r_x, -lim), lim), min(max(r_y, -lim), lim)
-
-    def _force_difference(self, left: FootTask, right: FootTask, both: bool) -> float:
-        """``d(dz)/dt = K_F (dF_des - dF_meas) - dz / tau`` in double support, bounded in
-        speed and size, with the touchdown's minimum lowering speed."""
-        cfg, dt = self.cfg, self.dt
-        dz = self.dz
-        dz -= dz * (dt / cfg.force_tau)
-        # in double support the normal-force difference is controlled whether or not a foot
-        # is sensed on the ground yet: an unloaded foot that should carry load is lowered
-        if both:
-            df_des = (left.share - right.share) * self.weight
-            df_meas = left.fz - right.fz
-            # the admittance's speed is bounded (Lola's K_F ~ 1e-4 m/(N s) times its weight):
-            # small corrections are fast, large height differences are found slowly
-            rate = cfg.force_gain * (df_des - df_meas)
-            lim = cfg.max_foot_dz_rate
-            dz += (lim if rate > lim else -lim if rate < -lim else rate) * dt
-            # touchdown: a foot taking the load (its share rising) that has not found the
-            # ground yet is lowered at least at touchdown_speed; the law above starts slowly
-            # because the desired load ramps up from zero (+dz lowers the left foot)
-            for side, foot in ((LEFT, left), (RIGHT, right)):
-                if foot.share > self.last_share[side] and foot.fz < cfg.touchdown_force:
-                    dz += side.sign * cfg.touchdown_speed * dt
-        self.last_share = {LEFT: left.share, RIGHT: right.share}
-        return float(min(max(dz, -cfg.max_foot_dz), cfg.max_foot_dz))
-
-    def _swing_lift(self, z: float, foot: FootTask, both: bool) -> float:
-        """``d(dz_s)/dt = K_S F_s - dz_s / tau`` for a position-controlled foot that touches.
-
-        A swing foot that touches the ground early carries no load in the plan (share 0):
-        its height yields to the sensed force until the DSP begins; in double support the
-        lift is released (within ``swing_release`` s) and the force-difference law takes over.
-        """
-        cfg, dt = self.cfg, self.dt
-        release = dt / (cfg.swing_release if both else cfg.force_tau)
-        z = z * (1.0 - release)
-        if not foot.force_controlled and foot.contact:
-            z += self.swing_gain * max(foot.fz, 0.0) * dt  # lift
-        return float(min(max(z, -cfg.max_foot_dz), cfg.max_foot_dz))
+        return FootOffsets(FootOffset(a, b, c), FootOffset(d, e, f))
