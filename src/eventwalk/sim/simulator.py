@@ -194,7 +194,6 @@ class Simulator:
         self._ftt_sigma = sim.ft_torque_noise
         self._noisy = self._imu_sigma > 0.0 or self._ft_sigma > 0.0 or self._ftt_sigma > 0.0
         self._opt = m.opt
-        self._tmp_quat = np.zeros(4)
         self._start_height = 0.0
         self._bad_command: str | None = None
         self._rng = np.random.default_rng(seed)
@@ -298,9 +297,8 @@ class Simulator:
                 self._draw_noise()
                 i = 0
             sd += self._noise[i]
-            tmp = self._tmp_quat
-            mujoco.mju_mulQuat(tmp, quat, self._noise_quat[i])  # body-frame rotation error
-            quat[:] = tmp
+            # the body-frame rotation error, in place (mju_mulQuat allows aliasing)
+            mujoco.mju_mulQuat(quat, quat, self._noise_quat[i])
             self._noise_i = i + 1
         return SensorRecord(
             float(self.data.time),
