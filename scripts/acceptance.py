@@ -2,8 +2,10 @@
 
 Flat ground, 20 steps, default gait (0.3 m, 0.8 s) and fast gait (0.4 m, 0.6 s), each mode:
 fall, joint limit, max |pitch|, max |roll|, ZMP RMS (x, y), share of cycles with the measured
-ZMP outside the support polygon. Then the platform drops the event issue names. Prints a
-Markdown table. Run: ``python scripts/acceptance.py [--workers 2] [--quick]``.
+ZMP outside the support polygon. Then the platform drops the event issue names and the
+obstacle scenario at platforms 3 to 7 cm in 0.5 cm steps. Prints Markdown tables. Run:
+``python scripts/acceptance.py [--workers 2] [--paper]`` (``--paper``: every switch beyond
+the paper off, :func:`eventwalk.paper.paper_config`).
 """
 
 from __future__ import annotations
@@ -17,25 +19,28 @@ from typing import Any
 from eventwalk.config import MODES, GaitConfig, RunConfig
 from eventwalk.experiments.scenarios import PLATFORM_CONFIG
 from eventwalk.experiments.walk import run_walk
+from eventwalk.paper import paper_config
 from eventwalk.sim.terrain import flat, obstacle, platform
 
 GAITS = {"default": (0.3, 0.8), "fast": (0.4, 0.6)}
-OBSTACLE_SCAN = (0.03, 0.04, 0.05, 0.055, 0.06, 0.065, 0.07)
+OBSTACLE_SCAN = (0.03, 0.035, 0.04, 0.045, 0.05, 0.055, 0.06, 0.065, 0.07)
 """Platform heights of the obstacle scenario that are run (the reproduction uses
 :data:`~eventwalk.experiments.scenarios.OBSTACLE_PLATFORM_HEIGHT`)."""
 
 
-def flat_run(mode: str, gait: str, steps: int) -> dict[str, Any]:
+def flat_run(mode: str, gait: str, steps: int, paper: bool = False) -> dict[str, Any]:
     length, period = GAITS[gait]
     g = dataclasses.replace(GaitConfig(), n_steps=steps, step_length=length, step_time=period)
-    r, _ = run_walk(RunConfig(mode=mode, gait=g), flat())
+    cfg = RunConfig(mode=mode, gait=g)
+    r, _ = run_walk(paper_config(cfg) if paper else cfg, flat())
     return {"mode": mode, "gait": gait, **r.to_dict()}
 
 
-def drop_run(mode: str, terrain: str, height: float) -> dict[str, Any]:
+def drop_run(mode: str, terrain: str, height: float, paper: bool = False) -> dict[str, Any]:
     """The reproduction's walk (:data:`PLATFORM_CONFIG`, 9 steps) on a drop or the obstacle."""
     t = platform(height) if terrain == "platform" else obstacle(height)
     cfg = dataclasses.replace(PLATFORM_CONFIG, mode=mode)
+    cfg = paper_config(cfg) if paper else cfg
     r, _ = run_walk(cfg, t, keep_log=False)
     return {"mode": mode, "terrain": terrain, "height": height, **r.to_dict()}
 
@@ -45,10 +50,11 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--steps", type=int, default=20)
     ap.add_argument("--json", default=None)
+    ap.add_argument("--paper", action="store_true")
     args = ap.parse_args()
-    flat_jobs = [(m, g, args.steps) for g in GAITS for m in MODES]
-    drop_jobs = [(m, "platform", h) for h in (0.02, 0.08) for m in MODES]
-    drop_jobs += [(m, "obstacle", h) for h in OBSTACLE_SCAN for m in MODES]
+    flat_jobs = [(m, g, args.steps, args.paper) for g in GAITS for m in MODES]
+    drop_jobs = [(m, "platform", h, args.paper) for h in (0.02, 0.08) for m in MODES]
+    drop_jobs += [(m, "obstacle", h, args.paper) for h in OBSTACLE_SCAN for m in MODES]
     with ProcessPoolExecutor(args.workers) as ex:
         flats = list(ex.map(flat_run, *zip(*flat_jobs, strict=True)))
         drops = list(ex.map(drop_run, *zip(*drop_jobs, strict=True)))

@@ -265,10 +265,11 @@ class EventConfig:
     partial_margin: Annotated[float, Range(0.0, 0.05, "m")] = 0.015
     """The ZMP is kept this far inside the supported part of the sole [m]."""
     capture_step: bool = True
-    """Beyond the paper: in the SSP, while the ZMP cannot follow its reference, the running
-    step's foothold (and every later one) moves to capture the measured error of the CoM's
-    divergent component (eqs. C1-C4, phases/capture_step.py); event-based modes only."""
-    capture_deadband: Annotated[float, Range(0.0, 0.2, "m")] = 0.02
+    """Beyond the paper: in the SSP, while the ZMP is pinned on the wrong side of its
+    reference, the running step's foothold (and every later one) moves to capture the
+    measured error of the CoM's divergent component (eqs. C1-C4, phases/capture_step.py);
+    event-based modes only."""
+    capture_deadband: Annotated[float, Range(0.0, 0.2, "m")] = 0.04
     """DCM error that moves no foothold [m] (above the error of undisturbed walking)."""
     capture_speed: Annotated[float, Range(0.0, 5.0, "m/s")] = 1.0
     """Speed limit of that motion [m/s]."""
@@ -280,7 +281,7 @@ class EventConfig:
     """Sideways distance the swing foot's foothold keeps from the stance foot [m]."""
     capture_until: Annotated[float, Range(0.0, 1.0)] = 0.7
     """Share of the SSP after which the foothold is no longer moved."""
-    capture_zmp_error: Annotated[float, Range(0.0, 0.2, "m")] = 0.03
+    capture_zmp_error: Annotated[float, Range(0.0, 0.2, "m")] = 0.05
     """Measured ZMP behind the commanded one, against the DCM error, beyond which the foot
     counts as unable to stop the CoG [m] (eq. C4)."""
     capture_zmp_time: Annotated[float, Range(0.0, 0.5, "s")] = 0.03

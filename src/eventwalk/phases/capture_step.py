@@ -18,9 +18,12 @@ linear inverted pendulum's divergent component of motion (DCM, "capture point"),
 * the foothold shift that captures it where the SSP ends, ``t_1``: an error of the DCM
   grows as ``e^{omega t}`` while the ZMP stays put, so ``d = e_xi e^{omega (t_1 - t)}``,
   0 while ``|e_xi| <= capture_deadband`` (C3);
-* it fires only while the ZMP cannot follow its reference, ``|p_meas - p_cmd| >
-  capture_zmp_error`` for ``capture_zmp_time`` (C4): the stabilizer has lost its authority
-  (a heel or toe on an edge), and what the ankle can still correct it corrects itself.
+* it fires only while the measured ZMP is pinned on the wrong side of its reference,
+  ``e_xi (p_meas - p_cmd) < 0`` and ``|p_meas - p_cmd| > capture_zmp_error``, for
+  ``capture_zmp_time`` (C4): the CoM runs ahead while the ZMP stays behind (a heel on an
+  edge), or lags while the ZMP stays ahead (a toe on a step). The foot cannot make the ZMP
+  that would correct the error; while it can (the ZMP displaced the way the error needs)
+  the stabilizer corrects it itself.
 
 Then, up to ``capture_until`` of the SSP, the running step's foothold and every later one
 move towards ``d`` (per axis, only growing, at most ``capture_speed`` fast and at most
@@ -32,8 +35,11 @@ swing_retarget.retarget_swing`) and the CoG replanned from the state commanded l
 On flat ground neither condition holds (the flat-ground walks are bit-identical to the
 paper's controller, ``benchmarks/regress_walk.py``). Measured, and not kept: an integral
 law ``d' = K dz(e_xi)`` (it moved the footholds of the undisturbed steps around a drop and
-halved the drop family's successes), and replanning from the estimated state instead of
-the commanded one (the commanded CoG jumps by the error; drops then collapse).
+halved the drop family's successes), replanning from the estimated state instead of
+the commanded one (the commanded CoG jumps by the error; drops then collapse), and firing
+whenever ``|p_meas - p_cmd| > capture_zmp_error`` whatever its side (seed 0, 40 courses:
+split 27 -> 20, stairs-down 19 -> 23; it steps back 15 cm where the stabilizer was already
+correcting a lag).
 """
 
 from __future__ import annotations
@@ -107,8 +113,8 @@ class CaptureStep:
             return False
         xi = self.dcm_error()
         z_err = ctx.feedback.zmp_error or (0.0, 0.0)
-        for i in (0, 1):  # eq. (C4): the ZMP cannot follow its reference
-            lags = abs(z_err[i]) > ev.capture_zmp_error
+        for i in (0, 1):  # eq. (C4): the ZMP is pinned on the wrong side of its reference
+            lags = xi[i] * z_err[i] < 0.0 and abs(z_err[i]) > ev.capture_zmp_error
             self.saturated[i] = self.saturated[i] + self.dt if lags else 0.0
         limit = (ev.capture_max_x, ev.capture_max_y)
         max_step = ev.capture_speed * self.dt
