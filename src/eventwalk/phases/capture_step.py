@@ -23,7 +23,12 @@ linear inverted pendulum's divergent component of motion (DCM, "capture point"),
   ``capture_zmp_time`` (C4): the CoM runs ahead while the ZMP stays behind (a heel on an
   edge), or lags while the ZMP stays ahead (a toe on a step). The foot cannot make the ZMP
   that would correct the error; while it can (the ZMP displaced the way the error needs)
-  the stabilizer corrects it itself.
+  the stabilizer corrects it itself;
+* and only on a stance foot that touched down on time, a ``nominal`` touchdown (C5): this
+  is the case the paper's events cannot see (a heel on an edge lands on time). After an
+  early or a late contact the impact and glide phases have already answered, and the CoM's
+  error in the next SSP is their transient, which the stabilizer absorbs (measured: with
+  captures after glides, the obstacle scenario falls at 5-6.5 cm).
 
 Then, up to ``capture_until`` of the SSP, the running step's foothold and every later one
 move towards ``d`` (per axis, only growing, at most ``capture_speed`` fast and at most
@@ -51,6 +56,11 @@ from eventwalk.phases.base import PhaseContext
 from eventwalk.types import GRAVITY, LEFT, PhaseName
 
 
+def landed_on_time(ctx: PhaseContext, step: int) -> bool:
+    """Eq. (C5): step ``step``'s touchdown was ``nominal`` (no event phase responded to it)."""
+    return any(e.step == step and e.kind == "nominal" for e in ctx.events)
+
+
 def capture_target(xi: float, t_left: float, omega: float, deadband: float) -> float:
     """Eq. (C3): the foothold shift that captures a DCM error ``xi`` [m] growing for the
     ``t_left`` [s] left of the SSP, ``xi e^{omega t_left}``; 0 within the deadband."""
@@ -74,7 +84,9 @@ class CaptureStep:
         self.unplanned = 0.0
         """Foothold motion since the CoG was last replanned [m]."""
         self.saturated = [0.0, 0.0]
-        """How long the ZMP has lagged the reference against the DCM error [s] (x, y)."""
+        """How long the ZMP has been pinned on the wrong side of its reference [s] (x, y)."""
+        self.armed = False
+        """The stance foot of the running step touched down on time (eq. C5)."""
 
     def dcm_error(self) -> tuple[float, float]:
         """Eq. (C2) of the latest error."""
@@ -105,6 +117,9 @@ class CaptureStep:
         if cur.step != self.step:
             self.step, self.shift, self.unplanned, self.origin = cur.step, [0.0, 0.0], 0.0, None
             self.saturated = [0.0, 0.0]
+            self.armed = landed_on_time(ctx, cur.step - 1)
+        if not self.armed:
+            return False
         t_in = ctx.t - cur.t0
         if t_in < ev.capture_settle or ctx.t > cur.t0 + ev.capture_until * (cur.t1 - cur.t0):
             return False
