@@ -11,19 +11,20 @@ from typing import Any
 import pytest
 
 from eventwalk import cli
+from eventwalk.cli.walk import fit_max_time
 from eventwalk.config import GaitConfig, RunConfig
 from eventwalk.experiments import scenarios, walk
 
 
 def test_a_walk_longer_than_max_time_gets_the_time_it_needs() -> None:
     long = RunConfig(gait=dataclasses.replace(GaitConfig(), n_steps=100))
-    fitted = cli.fit_max_time(long)
+    fitted = fit_max_time(long)
     assert fitted.sim.max_time > long.sim.max_time  # 100 steps need about 85 s, not 60
     from eventwalk.walking.controller import WalkingController
 
     assert WalkingController(fitted).done_time <= fitted.sim.max_time
     short = RunConfig()
-    assert cli.fit_max_time(short) is short
+    assert fit_max_time(short) is short
 
 
 def _diverging_walk(*a: Any, **kw: Any) -> Any:

@@ -11,7 +11,9 @@ from typing import Any
 import pytest
 
 from eventwalk import cli
-from eventwalk.config import RunConfig
+from eventwalk.cli.errors import UsageError
+from eventwalk.cli.walk import config_from_args
+from eventwalk.config import ConfigError, RunConfig
 from eventwalk.config_file import dump_config, load_config
 from eventwalk.experiments import reproduce as rep
 from eventwalk.experiments import scenarios
@@ -113,26 +115,26 @@ def _walk_args(argv: list[str]) -> Any:
 def test_flags_override_the_file(tmp_path: Path) -> None:
     p = tmp_path / "c.toml"
     p.write_text('mode = "impact"\n[gait]\nn_steps = 3\nstep_time = 0.9\nstep_length = 0.2\n')
-    cfg = cli.config_from_args(_walk_args(["--config", str(p), "--steps", "2", "--mode",
+    cfg = config_from_args(_walk_args(["--config", str(p), "--steps", "2", "--mode",
                                            "normal"]))
     assert (cfg.mode, cfg.gait.n_steps, cfg.gait.step_time, cfg.gait.step_length) == (
         "normal", 2, 0.9, 0.2)
-    cfg = cli.config_from_args(_walk_args(["--config", str(p)]))
+    cfg = config_from_args(_walk_args(["--config", str(p)]))
     assert (cfg.mode, cfg.gait.n_steps) == ("impact", 3)
-    assert cli.config_from_args(_walk_args([])) == RunConfig()
+    assert config_from_args(_walk_args([])) == RunConfig()
 
 
 def test_a_flag_error_names_the_flag_a_file_error_the_file(tmp_path: Path) -> None:
     p = tmp_path / "c.toml"
     p.write_text("[gait]\ndsp_fraction = 0.55\n")
-    with pytest.raises(cli.UsageError, match=r"^--step-time = 5.0 is out of range \[0.3, 3\] s"):
-        cli.config_from_args(_walk_args(["--config", str(p), "--step-time", "5"]))
+    with pytest.raises(UsageError, match=r"^--step-time = 5.0 is out of range \[0.3, 3\] s"):
+        config_from_args(_walk_args(["--config", str(p), "--step-time", "5"]))
     # the flag makes the file's DSP fraction leave too short an SSP: named as a field
-    with pytest.raises(cli.UsageError, match=r"^gait.dsp_fraction = 0.55 is out of range"):
-        cli.config_from_args(_walk_args(["--config", str(p), "--step-time", "0.3"]))
+    with pytest.raises(UsageError, match=r"^gait.dsp_fraction = 0.55 is out of range"):
+        config_from_args(_walk_args(["--config", str(p), "--step-time", "0.3"]))
     p.write_text("[gait]\nstep_time = 5.0\n")
-    with pytest.raises(cli.ConfigError, match=rf"^{p}: gait.step_time = 5.0 is out of range"):
-        cli.config_from_args(_walk_args(["--config", str(p)]))
+    with pytest.raises(ConfigError, match=rf"^{p}: gait.step_time = 5.0 is out of range"):
+        config_from_args(_walk_args(["--config", str(p)]))
 
 
 def _result(path: Path) -> dict[str, Any]:
