@@ -21,8 +21,9 @@ from eventwalk.control.estimation import (
 )
 from eventwalk.control.kinematics import matrix_to_quat, rot_y, rpy_to_matrix
 from eventwalk.records import SensorRecord, Wrench
-from eventwalk.robot.model import compile_model, joint_slice, sensor_slices, standing_pose
+from eventwalk.robot.model import compile_model, standing_pose
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
+from eventwalk.robot.sensors import joint_slice, sensor_slices
 from eventwalk.sim.scene import compile_scene
 
 P = RobotParams()

@@ -10,18 +10,16 @@ import mujoco
 import numpy as np
 import pytest
 
+from eventwalk.robot.bodies import sole_geom_names, standing_height
 from eventwalk.robot.model import (
     build_mjcf,
     compile_model,
     describe,
     geom_height_extent,
-    joint_slice,
-    sensor_slices,
-    sole_geom_names,
-    standing_height,
     standing_pose,
 )
 from eventwalk.robot.params import JOINT_AXIS, JOINT_NAMES, RobotParams, base_joint
+from eventwalk.robot.sensors import joint_slice, sensor_slices
 from eventwalk.sim.scene import compile_scene
 
 P = RobotParams()

@@ -7,7 +7,7 @@ import numpy as np
 
 from eventwalk.config import SimConfig
 from eventwalk.records import CommandRecord, SensorRecord
-from eventwalk.robot.model import sole_geom_names
+from eventwalk.robot.bodies import sole_geom_names
 from eventwalk.robot.params import RobotParams
 from eventwalk.sim.simulator import Simulator
 from eventwalk.sim.terrain_types import Box

@@ -12,7 +12,8 @@ from conftest import QUIET, P, hold, make_sim
 
 from eventwalk.config import SimConfig
 from eventwalk.records import CommandRecord
-from eventwalk.robot.model import sole_geom_names, standing_pose
+from eventwalk.robot.bodies import sole_geom_names
+from eventwalk.robot.model import standing_pose
 from eventwalk.robot.params import JOINT_NAMES
 from eventwalk.sim.simulator import SimulationDiverged, mat_to_rpy, surface_height_at
 from eventwalk.sim.terrain_types import Box

@@ -49,13 +49,10 @@ from numpy.typing import ArrayLike
 
 from eventwalk.config import SimConfig
 from eventwalk.records import CommandRecord, SensorRecord, Wrench
-from eventwalk.robot.model import (
-    joint_slice,
-    sensor_slices,
-    sole_geom_names,
-    standing_pose,
-)
+from eventwalk.robot.bodies import sole_geom_names
+from eventwalk.robot.model import standing_pose
 from eventwalk.robot.params import JOINT_NAMES, N_JOINTS, RobotParams
+from eventwalk.robot.sensors import joint_slice, sensor_slices
 from eventwalk.sim.scene import compile_scene
 from eventwalk.sim.terrain_types import Box, surface_height_at
 from eventwalk.types import SIDES, FloatArray
