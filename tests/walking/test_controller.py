@@ -16,7 +16,7 @@ import pytest
 
 from eventwalk.config import GaitConfig, RunConfig
 from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
-from eventwalk.planning.timeline import Segment
+from eventwalk.planning.segment import Segment
 from eventwalk.records import CommandRecord, SensorRecord, Wrench
 from eventwalk.types import GRAVITY, PhaseName, Side
 from eventwalk.walking.controller import WalkingController

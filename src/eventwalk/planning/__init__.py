@@ -2,8 +2,8 @@
 
 Modules: :mod:`.footsteps` (footholds), :mod:`.zmp` (piecewise-linear ZMP reference),
 :mod:`.swing_foot` (quintics), :mod:`.load` (load distribution), :mod:`.three_mass` (eq. 1),
-:mod:`.collocation` (the CoG boundary value problem), :mod:`.timeline` (phase segments) and
-:mod:`.pattern` (the pattern generator).
+:mod:`.collocation` (the CoG boundary value problem), :mod:`.segment` (phase segments),
+:mod:`.timeline` (their references and editing) and :mod:`.pattern` (the pattern generator).
 """
 
 from eventwalk.planning.collocation import (
@@ -16,6 +16,7 @@ from eventwalk.planning.collocation import (
 from eventwalk.planning.footsteps import Footstep, other_side, plan_straight
 from eventwalk.planning.load import load_share_left, support_share_left
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
+from eventwalk.planning.segment import Segment
 from eventwalk.planning.swing_foot import (
     PiecewiseQuintic,
     quintic,
@@ -31,7 +32,7 @@ from eventwalk.planning.three_mass import (
     zmp_error_weight,
     zmp_from_masses,
 )
-from eventwalk.planning.timeline import References, Segment, Timeline
+from eventwalk.planning.timeline import References, Timeline
 from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
 
 __all__ = [

@@ -51,6 +51,7 @@ from eventwalk.config import CollocationConfig, GaitConfig
 from eventwalk.planning.collocation import CollocationGrid, EndRow, SplineTrajectory
 from eventwalk.planning.footsteps import Footstep
 from eventwalk.planning.height_plan import HeightPlan
+from eventwalk.planning.segment import Segment
 from eventwalk.planning.swing_foot import PiecewiseQuintic
 from eventwalk.planning.three_mass import (
     ThreeMassParams,
@@ -58,7 +59,7 @@ from eventwalk.planning.three_mass import (
     ode_rhs,
     zmp_error_weight,
 )
-from eventwalk.planning.timeline import References, Segment, Timeline
+from eventwalk.planning.timeline import References, Timeline
 from eventwalk.planning.zmp import PiecewiseLinear
 from eventwalk.types import LEFT, FloatArray, Side
 
