@@ -19,6 +19,10 @@ records (the cycle's state between cycles is the controller's, assigned only in
                  -> feedforward        FloatArray      nominal joint velocity
                  -> CommandRecord, Telemetry
 
+The stages that keep state (the estimator, the stabilizer, the descent, the IK, the phase
+machine) are the controller's; the records they pass and the stateless arithmetic between
+them are :mod:`eventwalk.walking.stages`.
+
 The controller never touches a simulator: it reads :class:`~eventwalk.records.SensorRecord`
 and answers with :class:`~eventwalk.records.CommandRecord`. It uses MuJoCo only as a
 kinematics library on its own copy of the robot model (inside the estimator).
@@ -28,7 +32,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import NamedTuple
 
 import numpy as np
 
@@ -37,13 +40,10 @@ from eventwalk.control import ik
 from eventwalk.control.contact import Contact, ContactDetector
 from eventwalk.control.estimation import Estimate, StateEstimator
 from eventwalk.control.foot_support import FootSupport, FootSupportEstimator
-from eventwalk.control.kinematics import Rows9, rpy_to_rows
 from eventwalk.control.lumping import lump_three_mass
 from eventwalk.control.stabilizer import (
     FootOffset,
     FootOffsets,
-    FootTask,
-    Inclination,
     Stabilizer,
 )
 from eventwalk.control.swing_descent import SwingDescent
@@ -54,51 +54,38 @@ from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
 from eventwalk.planning.footsteps import plan_straight
 from eventwalk.planning.height_plan import HeightPlan
-from eventwalk.planning.leg_reach import REACH_MARGIN, LegMargins, LegReach, margins
+from eventwalk.planning.leg_reach import REACH_MARGIN, LegMargins, LegReach
 from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.records import CommandRecord, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
 from eventwalk.types import LEFT, RIGHT, SIDES, FloatArray, PhaseName, Side
+from eventwalk.walking.stages import (
+    EYE9,
+    QUAT_ID,
+    ComMatch,
+    LegTargets,
+    SwingLowering,
+    Vec3,
+    cop_refs,
+    estimate_anchor,
+    heel_lift_foot,
+    leg_margins,
+    leg_targets,
+    match_com,
+    phase_feedback,
+    stabilizer_tasks,
+    telemetry,
+    three_mass_com,
+)
 from eventwalk.walking.telemetry import Telemetry
 
-Vec3 = tuple[float, float, float]
-XY = tuple[float, float]
 _EYE = np.eye(3)
-_EYE9: Rows9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
-_QUAT_ID = (1.0, 0.0, 0.0, 0.0)
 HEEL_LIFT = math.radians(8.0)
 """impact+glide+height: the stance heel may lift this far in a glide (the legs' reach counts
 the ankle's range this much wider)."""
 HEEL_LIFT_ITERATIONS = 12
 """impact+glide+height: toe-off iterations (a foot far behind the low body needs more)."""
-COM_CORRECTION_GAIN = 0.5
-"""Share of the whole-body CoM error corrected per cycle by the IK's body position."""
 _KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in SIDES}
-
-
-class SwingLowering(NamedTuple):
-    """The glide's force-controlled descent of the swing foot this cycle."""
-
-    side: Side
-    offset: float
-    """The foot's vertical offset [m] (<= 0)."""
-
-
-class LegTargets(NamedTuple):
-    """The IK's task: the upper body's position and the ankles' poses (world frame)."""
-
-    body: Vec3
-    ankle_left: Vec3
-    rot_left: Rows9
-    ankle_right: Vec3
-    rot_right: Rows9
-
-
-class ComMatch(NamedTuple):
-    """The three-mass model's CoM of the command and the updated body-position correction."""
-
-    model_com: Vec3
-    correction: Vec3
 
 
 class WalkingController:
@@ -181,7 +168,7 @@ class WalkingController:
             targets = self._leg_targets(cmd, None)
             sol = self._solve_legs(cmd, targets)
             self.com_correction = self._match_com(cmd, targets.body, sol.q).correction
-        return np.array(self._leg_targets(cmd, None).body), np.array(_QUAT_ID), sol.q
+        return np.array(self._leg_targets(cmd, None).body), np.array(QUAT_ID), sol.q
 
     @property
     def events(self) -> list[StepEvent]:
@@ -225,27 +212,8 @@ class WalkingController:
         return CommandRecord(sol.q, qd)
 
     def _estimate(self, s: SensorRecord, cmd: Command, contact: Contact) -> Estimate:
-        """State estimate anchored at the supporting feet.
-
-        The feet under force control that are sensed on the ground anchor the base (a
-        gliding swing foot in the air does not); if none is, the planned support does.
-        """
-        left = cmd.force_left and (contact.state[LEFT] or cmd.swing is not LEFT)
-        right = cmd.force_right and (contact.state[RIGHT] or cmd.swing is not RIGHT)
-        stance: str
-        if left and right:
-            stance = "both"
-        elif left:
-            stance = LEFT
-        elif right:
-            stance = RIGHT
-        else:
-            stance = "both" if cmd.swing is None else cmd.swing.other
-        k0, k1, k2 = self.ankle
-        l0, l1, l2 = cmd.foot_left.tolist()
-        r0, r1, r2 = cmd.foot_right.tolist()
-        anchor = {LEFT: (l0 + k0, l1 + k1, l2 + k2), RIGHT: (r0 + k0, r1 + k1, r2 + k2)}
-        ground = 0.5 * (l2 + r2) if stance == "both" else (l2 if stance == LEFT else r2)
+        """State estimate anchored at the supporting feet (:func:`stages.estimate_anchor`)."""
+        stance, anchor, ground = estimate_anchor(cmd, contact, self.ankle)
         return self.estimator.update(s, stance, anchor, ground_z=ground)
 
     def _lower_swing(self, cmd: Command, est: Estimate) -> SwingLowering | None:
@@ -265,29 +233,9 @@ class WalkingController:
         self, s: SensorRecord, cmd: Command, contact: Contact, est: Estimate,
         lowering: SwingLowering | None,
     ) -> FootOffsets:
-        """The stabilizer's foot offsets; a lowered swing foot is not force controlled and
-        the stance foot is the only support."""
-        load_left = cmd.load_left
-        force = {LEFT: cmd.force_left, RIGHT: cmd.force_right}
-        if lowering is not None:
-            force[lowering.side] = False
-            load_left = 0.0 if lowering.side is LEFT else 1.0
-        cop_ref = self._cop_refs(s.t, cmd)
-        fl, fr = cmd.foot_left.tolist(), cmd.foot_right.tolist()
-        gyro = s.imu_gyro.tolist()
-        return self.stabilizer.update(
-            Inclination(
-                math.radians(est.roll_deg), math.radians(est.pitch_deg), gyro[0], gyro[1]
-            ),
-            FootTask(
-                force[LEFT], contact.state[LEFT], load_left, (fl[0], fl[1]),
-                cop_ref[0], est.fz_left, est.cop_left,
-            ),
-            FootTask(
-                force[RIGHT], contact.state[RIGHT], 1.0 - load_left, (fr[0], fr[1]),
-                cop_ref[1], est.fz_right, est.cop_right,
-            ),
-        )  # fmt: skip
+        """The stabilizer's foot offsets (its tasks: :func:`stages.stabilizer_tasks`)."""
+        cop_ref = cop_refs(s.t, cmd, self.pattern.timeline)
+        return self.stabilizer.update(*stabilizer_tasks(s, cmd, contact, est, lowering, cop_ref))
 
     def _foot_support(
         self, t: float, cmd: Command, contact: Contact, est: Estimate,
@@ -296,7 +244,7 @@ class WalkingController:
         """Partial footholds of the standing feet (:class:`FootSupportEstimator`)."""
         if self.foot_support is None:
             return ()
-        refs = self._cop_refs(t, cmd)
+        refs = cop_refs(t, cmd, self.pattern.timeline)
         out = []
         for i, side in enumerate(SIDES):
             # the stance foot of an SSP (the DSP's, impact's and glide's CoPs are in
@@ -311,22 +259,6 @@ class WalkingController:
             if found is not None:
                 out.append((side, found))
         return tuple(out)
-
-    def _cop_refs(self, t: float, cmd: Command) -> tuple[XY, XY]:
-        """Each foot's reference CoP: the ZMP, or in double support its end of the ramp."""
-        zmp = cmd.zmp.tolist()
-        if not (cmd.force_left and cmd.force_right) or cmd.phase != PhaseName.DSP:
-            return (zmp[0], zmp[1]), (zmp[0], zmp[1])
-        seg = self.pattern.timeline.segment_at(t)
-        a0, a1 = seg.zmp0.tolist()
-        b0, b1 = seg.zmp1.tolist()
-        out: list[XY] = []
-        for foot in (cmd.foot_left, cmd.foot_right):
-            f0, f1, _ = foot.tolist()
-            da = (a0 - f0) ** 2 + (a1 - f1) ** 2
-            db = (b0 - f0) ** 2 + (b1 - f1) ** 2
-            out.append((a0, a1) if da <= db else (b0, b1))
-        return out[0], out[1]
 
     def _foot_heights(
         self, cmd: Command, est: Estimate, contact: Contact, offsets: FootOffsets,
@@ -360,34 +292,14 @@ class WalkingController:
         return cmd._replace(cog_pos=cog)
 
     def _leg_targets(self, cmd: Command, offsets: FootOffsets | None) -> LegTargets:
-        """Body position ``x_b - offset + c`` (``c`` the CoM correction, :meth:`_match_com`)
-        and the ankle poses: the feet's ground points raised by the ankle height, with the
-        stabilizer's offsets (``None``: the pattern alone)."""
-        c0, c1, c2 = self.com_correction
-        g0, g1, g2 = cmd.cog_pos.tolist()
-        b0, b1, b2 = self.body_offset
-        body = (g0 - b0 + c0, g1 - b1 + c1, g2 - b2 + c2)
-        k0, k1, k2 = self.ankle
-        l0, l1, l2 = cmd.foot_left.tolist()
-        r0, r1, r2 = cmd.foot_right.tolist()
-        if offsets is None:
-            return LegTargets(
-                body, (l0 + k0, l1 + k1, l2 + k2), _EYE9, (r0 + k0, r1 + k1, r2 + k2), _EYE9
-            )
-        ol, orr = offsets.left, offsets.right
-        return LegTargets(
-            body,
-            (l0 + k0, l1 + k1, l2 + k2 + ol.dz),
-            rpy_to_rows(ol.roll, ol.pitch, 0.0),
-            (r0 + k0, r1 + k1, r2 + k2 + orr.dz),
-            rpy_to_rows(orr.roll, orr.pitch, 0.0),
-        )
+        """The IK's targets (:func:`stages.leg_targets`) with this cycle's CoM correction."""
+        return leg_targets(cmd, offsets, self.body_offset, self.com_correction, self.ankle)
 
     def _solve_legs(self, cmd: Command, x: LegTargets) -> ik.IKResult:
         """The leg IK of the targets, with toe-off of a swing foot whose ankle would near its
         limit (:class:`~eventwalk.control.toe_off.ToeOff`)."""
         res = ik.solve(
-            self.robot, x.body, _EYE9, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
+            self.robot, x.body, EYE9, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
         )
         sw = cmd.swing
         if sw is not None and cmd.phase == PhaseName.SSP and self._toe_off.needed(res, sw):
@@ -399,23 +311,14 @@ class WalkingController:
         return res
 
     def _heel_lift(self, cmd: Command, res: ik.IKResult, x: LegTargets) -> ik.IKResult:
-        """impact+glide+height: a supporting foot whose ankle runs out of range lifts its
-        heel about the toe joint (the toe-off's IK): in a glide the stance foot, as the body
-        sinks into it (the glide's ZMP is on the toe already); in a DSP the rear foot, still
-        up on the step far behind the low body after a deep drop."""
-        sw = cmd.swing
-        if sw is not None and cmd.lower_swing:
-            foot = sw.other
-        elif cmd.phase == PhaseName.DSP:
-            foot = LEFT if cmd.foot_left[0] < cmd.foot_right[0] else RIGHT
-        else:
-            return res
-        if not self._toe_off.needed(res, foot):
+        """impact+glide+height: the toe-off's IK for a supporting foot whose ankle runs out of
+        range (:func:`stages.heel_lift_foot`)."""
+        foot = heel_lift_foot(cmd)
+        if foot is None or not self._toe_off.needed(res, foot):
             return res
         return self._toe_off.solve(
             res, foot, x.body, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
         )
-        return res
 
     def _match_com(self, cmd: Command, body: Vec3, q: FloatArray) -> ComMatch:
         """The CoM correction ``c`` of the body position.
@@ -427,24 +330,8 @@ class WalkingController:
         per cycle; at 1 kHz it converges within a few cycles and removes the error of
         lumping the thighs into the upper body).
         """
-        m = self.masses
-        mb, mf = m.m_body, m.m_foot
-        tot = mb + 2.0 * mf
-        o = m.foot_height  # the foot masses' height above the ground points
-        c0, c1, c2 = cmd.cog_pos.tolist()
-        l0, l1, l2 = cmd.foot_left.tolist()
-        r0, r1, r2 = cmd.foot_right.tolist()
-        mc = (
-            (mb * c0 + mf * l0 + mf * r0) / tot,
-            (mb * c1 + mf * l1 + mf * r1) / tot,
-            (mb * c2 + mf * (l2 + o) + mf * (r2 + o)) / tot,
-        )
-        w0, w1, w2 = self.estimator.com(q, body, _QUAT_ID)
-        k0, k1, k2 = self.com_correction
-        gain = COM_CORRECTION_GAIN
-        return ComMatch(
-            mc, (k0 + gain * (mc[0] - w0), k1 + gain * (mc[1] - w1), k2 + gain * (mc[2] - w2))
-        )
+        robot_com = self.estimator.com(q, body, QUAT_ID)
+        return match_com(three_mass_com(self.masses, cmd), robot_com, self.com_correction)
 
     def _feedforward(self, cmd: Command, body: Vec3) -> FloatArray:
         """The servos' velocity feedforward: the derivative of the *nominal* joint motion.
@@ -465,48 +352,22 @@ class WalkingController:
         return self._qd.copy()
 
     def _leg_margins(self, cmd: Command, x: LegTargets) -> LegMargins | None:
-        """In a glide of ``impact+glide+height``: the swing leg's slack and the stance leg's
-        room of this command (:func:`~eventwalk.planning.leg_reach.margins`; the hips of the
-        upright body)."""
-        sw = cmd.swing
-        if self.reach is None or not cmd.lower_swing or sw is None:
+        """In a glide of ``impact+glide+height``: the legs' margins
+        (:func:`stages.leg_margins`)."""
+        if self.reach is None:
             return None
-        b0, b1, b2 = x.body
-        p = self.robot
-        half = 0.5 * p.hip_spacing
-        hip = {s: (b0, b1 + s.sign * half, b2 - p.pelvis_to_hip) for s in SIDES}
-        ankle = {Side.LEFT: x.ankle_left, Side.RIGHT: x.ankle_right}
-        return margins(self.reach, hip[sw], ankle[sw], hip[sw.other], ankle[sw.other])
+        return leg_margins(self.reach, self.robot, cmd, x)
 
     def _phase_feedback(
         self, est: Estimate, lowering: SwingLowering | None,
         support: tuple[tuple[Side, FootSupport], ...] = (), leg: LegMargins | None = None,
     ) -> PhaseFeedback:
-        """Where the feet are (ground points by the kinematics from the supporting foot),
-        the latest lowering of each foot, the partial footholds and the legs' margins, for
-        the phases of the next cycle."""
-        ah = self.robot.ankle_height
-        al, ar = est.ankle_left, est.ankle_right
-        offset = self._feedback.swing_offset
-        if lowering is not None:
-            offset = {**offset, lowering.side: lowering.offset}
-        return PhaseFeedback(
-            {LEFT: (al[0], al[1], al[2] - ah), RIGHT: (ar[0], ar[1], ar[2] - ah)},
-            offset,
-            support,
-            leg,
-        )
+        """The phases' feedback for the next cycle (:func:`stages.phase_feedback`)."""
+        return phase_feedback(est, lowering, self._feedback, self.robot.ankle_height,
+                              support, leg)
 
     def _telemetry(
         self, cmd: Command, contact: Contact, est: Estimate, offsets: FootOffsets,
         com: ComMatch, limited: bool,
     ) -> Telemetry:
-        zr = cmd.zmp.tolist()
-        fl, fr = cmd.foot_left.tolist(), cmd.foot_right.tolist()
-        return Telemetry(
-            est.t, cmd.phase, cmd.step, (zr[0], zr[1]), est.zmp, com.model_com, est.com,
-            est.pitch_deg, est.roll_deg, contact.state[LEFT], contact.state[RIGHT],
-            est.fz_left, est.fz_right, limited, est.cop_left, est.cop_right,
-            (fl[0], fl[1], fl[2] + offsets.left.dz), (fr[0], fr[1], fr[2] + offsets.right.dz),
-            est.ankle_left, est.ankle_right,
-        )  # fmt: skip
+        return telemetry(cmd, contact, est, offsets, com, limited)
