@@ -2,17 +2,13 @@
 
 Modules: :mod:`.footsteps` (footholds), :mod:`.zmp` (piecewise-linear ZMP reference),
 :mod:`.swing_foot` (quintics), :mod:`.load` (load distribution), :mod:`.three_mass` (eq. 1),
-:mod:`.collocation` (the CoG boundary value problem), :mod:`.segment` (phase segments),
-:mod:`.timeline` (their references and editing) and :mod:`.pattern` (the pattern generator).
+:mod:`.bspline` (cubic B-splines), :mod:`.collocation` (the CoG boundary value problem),
+:mod:`.segment` (phase segments), :mod:`.timeline` (their references and editing) and
+:mod:`.pattern` (the pattern generator).
 """
 
-from eventwalk.planning.collocation import (
-    CollocationGrid,
-    EndRow,
-    SplineTrajectory,
-    bspline_basis,
-    solve_bvp,
-)
+from eventwalk.planning.bspline import SplineTrajectory, bspline_basis
+from eventwalk.planning.collocation import CollocationGrid, EndRow, solve_bvp
 from eventwalk.planning.footsteps import Footstep, other_side, plan_straight
 from eventwalk.planning.load import load_share_left, support_share_left
 from eventwalk.planning.pattern import PatternGenerator, PatternSample

@@ -48,7 +48,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eventwalk.config import CollocationConfig, GaitConfig
-from eventwalk.planning.collocation import CollocationGrid, EndRow, SplineTrajectory
+from eventwalk.planning.bspline import SplineTrajectory
+from eventwalk.planning.collocation import CollocationGrid, EndRow
 from eventwalk.planning.footsteps import Footstep
 from eventwalk.planning.height_plan import HeightPlan
 from eventwalk.planning.segment import Segment
