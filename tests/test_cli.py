@@ -79,12 +79,11 @@ def _fake_platform_run_fn(base: Any = None, seed: int = 0) -> Any:
 def test_reproduce_with_a_failed_sweep_is_exit_3(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path: Path
 ) -> None:
-    from eventwalk.experiments import reproduce as rep
 
     monkeypatch.syspath_prepend(str(Path(__file__).parent / "experiments"))
     from sweep_fakes import fake_logged_run
 
-    monkeypatch.setattr(rep, "logged_run", fake_logged_run)
+    monkeypatch.setattr(scenarios, "logged_run", fake_logged_run)
     monkeypatch.setattr(scenarios, "platform_run_fn", _fake_platform_run_fn)
     code = cli.main(["reproduce", "--out", str(tmp_path / "o"), "--quick", "--workers", "1"])
     out, err = capsys.readouterr()

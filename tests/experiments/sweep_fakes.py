@@ -124,7 +124,7 @@ def drive_cli(argv: list[str]) -> int:
     from functools import partial
 
     from eventwalk import cli
-    from eventwalk.experiments import reproduce, scenarios
+    from eventwalk.experiments import scenarios
 
     calls = os.environ.get("FAKE_CALLS")
     delay = float(os.environ.get("FAKE_DELAY", "0"))
@@ -133,7 +133,7 @@ def drive_cli(argv: list[str]) -> int:
         return partial(fake_run, calls=calls, delay=delay)
 
     scenarios.platform_run_fn = run_fn  # type: ignore[assignment]
-    reproduce.logged_run = fake_logged_run  # type: ignore[assignment]
+    scenarios.logged_run = fake_logged_run  # type: ignore[assignment]
     return cli.main(argv)
 
 

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from eventwalk.config import MODES
+from eventwalk.experiments import figure_walks, scenarios
 from eventwalk.experiments import reproduce as rep
-from eventwalk.experiments import scenarios
 from eventwalk.experiments.executors import SerialExecutor
 from eventwalk.experiments.figures import (
     plot_glide_topview,
@@ -251,7 +251,7 @@ def _fake_run_fn(base: Any = None, seed: int = 0) -> Any:
 
 def test_reproduce_pipeline_with_fake_walks(monkeypatch: pytest.MonkeyPatch,
                                             tmp_path: Path) -> None:
-    monkeypatch.setattr(rep, "logged_run", _fake_logged_run)
+    monkeypatch.setattr(scenarios, "logged_run", _fake_logged_run)
     monkeypatch.setattr(scenarios, "platform_run_fn", _fake_run_fn)
     settings = rep.ReproduceSettings(out=tmp_path / "o", quick=True, workers=1,
                                      increment=0.005, stop=0.03, fig9_heights=(0.01, 0.03),
@@ -294,10 +294,12 @@ class _DyingExecutor(SerialExecutor):
 
 
 def test_figure_walks_survive_a_dead_worker(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(rep, "logged_run", _fake_logged_run)
+    monkeypatch.setattr(scenarios, "logged_run", _fake_logged_run)
     specs = [RunSpec("platform", m, 0.01) for m in MODES]
     with RunStore(":memory:") as store:
-        got, added = rep._run_logged(specs, _DyingExecutor(), PLATFORM_CONFIG, None, store)
+        got, added = figure_walks.run_figure_walks(
+            specs, _DyingExecutor(), PLATFORM_CONFIG, None, store
+        )
         assert added == 1 and len(store) == 1  # the finished walk is stored at once
     assert set(got) == set(specs)
     assert got[specs[0]].ok
