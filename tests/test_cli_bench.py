@@ -16,7 +16,7 @@ from eventwalk import cli
 from eventwalk.courses import generate
 from eventwalk.experiments import bench
 from eventwalk.experiments.bench import BenchItem
-from eventwalk.sim.terrain import load_toml
+from eventwalk.sim.terrain_file import load_toml
 
 
 def run_cli(argv: list[str], capsys: pytest.CaptureFixture[str]) -> tuple[int, str, str]:

@@ -42,7 +42,7 @@ def add_bench_command(sub: Any) -> None:
 
 def _bench_export(args: argparse.Namespace) -> int:
     from eventwalk.courses import FAMILIES, generate
-    from eventwalk.sim.terrain import to_toml
+    from eventwalk.sim.terrain_file import to_toml
 
     family, seed_text, path_text = args.export
     if family not in FAMILIES:

@@ -127,7 +127,8 @@ def _course_walk(
 
 
 def cmd_walk(args: argparse.Namespace) -> int:
-    from eventwalk.sim.terrain import TerrainError, parse_terrain
+    from eventwalk.sim.terrain import TerrainError
+    from eventwalk.sim.terrain_file import parse_terrain
 
     cfg = config_from_args(args)
     check_walk_paths(args)
