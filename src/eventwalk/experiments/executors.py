@@ -100,23 +100,14 @@ class LocalExecutor(Closing):
 
     def map_unordered(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]:
         pool = self._get_pool()
-        source = iter(items)
         pending: dict[cf.Future[R], T] = {}
         finished = False
         try:
-            for item in source:
-                pending[pool.submit(fn, item)] = item
-                if len(pending) >= self.workers:
-                    break
-            while pending:
-                done, _ = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
-                for fut in done:
-                    item = pending.pop(fut)
-                    result = fut.result()
-                    yield item, result
-                    nxt = next(source, _END)
-                    if nxt is not _END:
-                        pending[pool.submit(fn, nxt)] = nxt
+            yield from _keep_busy(
+                items, self.workers, pending, lambda item: pool.submit(fn, item),
+                lambda p: cf.wait(p, return_when=cf.FIRST_COMPLETED)[0],
+                lambda fut: fut.result(),
+            )  # fmt: skip
             finished = True
         finally:
             if not finished:
@@ -151,6 +142,32 @@ class LocalExecutor(Closing):
 
 
 _END: Any = object()
+
+
+def _keep_busy(
+    items: Iterable[T],
+    window: int,
+    pending: dict[Any, T],
+    submit: Callable[[T], Any],
+    wait: Callable[[dict[Any, T]], Iterable[Any]],
+    result: Callable[[Any], R],
+) -> Iterator[tuple[T, R]]:
+    """``(item, result)`` for each of ``items`` as it finishes, at most ``window`` in flight:
+    ``submit(item)`` starts one and returns its handle, ``wait(pending)`` returns finished
+    handles, ``result(handle)`` its result. ``pending`` holds the handles in flight (the
+    caller cancels them if the loop stops early)."""
+    source = iter(items)
+    for item in source:
+        pending[submit(item)] = item
+        if len(pending) >= window:
+            break
+    while pending:
+        for handle in wait(pending):
+            item = pending.pop(handle)
+            yield item, result(handle)
+            nxt = next(source, _END)
+            if nxt is not _END:
+                pending[submit(nxt)] = nxt
 
 
 def _ray_call(fn: Callable[[Any], Any], item: Any) -> Any:
@@ -209,23 +226,13 @@ class RayExecutor(Closing):
     def map_unordered(self, fn: Callable[[T], R], items: Iterable[T]) -> Iterator[tuple[T, R]]:
         ray = self._ray
         remote = self._ensure()
-        source = iter(items)
         pending: dict[Any, T] = {}
         finished = False
         try:
-            for item in source:
-                pending[remote.remote(fn, item)] = item
-                if len(pending) >= self.workers:
-                    break
-            while pending:
-                done, _ = ray.wait(list(pending), num_returns=1)
-                ref = done[0]
-                item = pending.pop(ref)
-                result: R = ray.get(ref)
-                yield item, result
-                nxt = next(source, _END)
-                if nxt is not _END:
-                    pending[remote.remote(fn, nxt)] = nxt
+            yield from _keep_busy(
+                items, self.workers, pending, lambda item: remote.remote(fn, item),
+                lambda p: ray.wait(list(p), num_returns=1)[0], ray.get,
+            )  # fmt: skip
             finished = True
         finally:
             if not finished:
