@@ -48,9 +48,15 @@ class StepUp(CourseFamily):
         return Geometry((box,), h, e)
 
 
-def _stairs(rng: np.random.Generator) -> tuple[int, float]:
+def _stairs(
+    rng: np.random.Generator, rise: tuple[float, float], first_edge: float
+) -> tuple[int, float, list[float]]:
+    """A flight of stairs: its number of steps, their rise and the ``x`` of each step's
+    edge from ``first_edge`` (drawn in this order: steps, tread, rise)."""
     n = int(rng.integers(STAIR_STEPS[0], STAIR_STEPS[1] + 1))
-    return n, float(rng.uniform(*TREAD))
+    tread = float(rng.uniform(*TREAD))
+    h = float(rng.uniform(*rise))
+    return n, h, [first_edge + j * tread for j in range(n)]
 
 
 class StairsDown(CourseFamily):
@@ -58,9 +64,7 @@ class StairsDown(CourseFamily):
     difficulty_range = (0.02, 0.06)
 
     def build(self, rng: np.random.Generator, draw: Draw) -> Geometry:
-        n, tread = _stairs(rng)
-        h = float(rng.uniform(*self.difficulty_range))
-        edges = [draw.first_edge + j * tread for j in range(n)]
+        n, h, edges = _stairs(rng, self.difficulty_range, draw.first_edge)
         boxes = tuple(
             draw.box((BACK, -HALF_WIDTH, 0.0), (edges[j], HALF_WIDTH, (n - j) * h))
             for j in range(n)
@@ -73,9 +77,7 @@ class StairsUp(CourseFamily):
     difficulty_range = (0.01, 0.04)
 
     def build(self, rng: np.random.Generator, draw: Draw) -> Geometry:
-        n, tread = _stairs(rng)
-        h = float(rng.uniform(*self.difficulty_range))
-        edges = [draw.first_edge + j * tread for j in range(n)]
+        n, h, edges = _stairs(rng, self.difficulty_range, draw.first_edge)
         end = self.end_x(draw, edges[-1])
         boxes = tuple(
             draw.box((edges[j - 1], -HALF_WIDTH, 0.0), (end, HALF_WIDTH, j * h))
