@@ -30,19 +30,19 @@ def test_steps_shift_only_when_t_min_binds():
 
 def test_glide_zmp_continues_then_stops_at_the_boundary_eq4():
     z = glide_zmp(4.0, [0.82, -0.075], velocity_x=0.1, x_boundary=0.87)
-    assert z.eval_scalar(4.0) == pytest.approx([0.82, -0.075])
-    assert z.eval_scalar(4.2) == pytest.approx([0.84, -0.075])  # h_g t + c_g
-    assert z.eval_scalar(4.5) == pytest.approx([0.87, -0.075])  # reaches x_B at 4.5
-    assert z.eval_scalar(5.5) == pytest.approx([0.87, -0.075])  # and stays
+    assert z.eval(4.0) == pytest.approx([0.82, -0.075])
+    assert z.eval(4.2) == pytest.approx([0.84, -0.075])  # h_g t + c_g
+    assert z.eval(4.5) == pytest.approx([0.87, -0.075])  # reaches x_B at 4.5
+    assert z.eval(5.5) == pytest.approx([0.87, -0.075])  # and stays
     # a ZMP not moving forward stays where it is
     still = glide_zmp(4.0, [0.82, 0.0], velocity_x=0.0, x_boundary=0.87)
-    assert still.eval_scalar(5.0) == pytest.approx([0.82, 0.0])
+    assert still.eval(5.0) == pytest.approx([0.82, 0.0])
 
 
 def test_dsp_zmp_reaches_the_new_foot_in_the_shortened_dsp_eq5():
     z = dsp_zmp(4.3, [0.87, -0.075], [1.02, 0.075], 0.05)
-    assert z.eval_scalar(4.325) == pytest.approx([0.945, 0.0])
-    assert z.eval_scalar(4.35) == pytest.approx([1.02, 0.075])
+    assert z.eval(4.325) == pytest.approx([0.945, 0.0])
+    assert z.eval(4.35) == pytest.approx([1.02, 0.075])
     np.testing.assert_allclose(z.deriv(np.array([4.31]))[0], [3.0, 3.0])
     with pytest.raises(ValueError):
         dsp_zmp(4.3, [0, 0], [1, 1], 0.0)

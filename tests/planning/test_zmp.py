@@ -71,3 +71,22 @@ def test_stance_zmp_offsets_point_inwards() -> None:
     heel, toe = stance_zmp([1.0, -0.1, 0.0], "r", g)
     np.testing.assert_allclose(heel, [1.0 + g.zmp_heel_offset, -0.1 + g.zmp_inward_offset])
     np.testing.assert_allclose(between_feet([0, 0.1, 0], [0.2, -0.1, 0]), [0.1, 0.0])
+
+
+def test_a_float_and_an_array_give_the_same_bits() -> None:
+    """``eval`` of a float (the 1 kHz path) and of an array are one rule: bit for bit equal,
+    signed zeros too, at jumps, at the ends and outside the range."""
+    rng = np.random.default_rng(2)
+    for k in range(60):
+        n = int(rng.integers(1, 7))
+        t = np.sort(rng.uniform(0.0, 3.0, n))
+        if n > 2 and k % 3 == 0:
+            t[2] = t[1]  # a jump
+        scale = 0.0 if k % 7 == 0 else 1.0  # -0.0 values
+        f = PiecewiseLinear(t, -scale * np.abs(rng.normal(size=(n, 2))))
+        ts = np.concatenate([rng.uniform(-0.5, 3.5, 50), t, [t[0] - 1.0, t[-1] + 1.0]])
+        vec = f.eval(ts)
+        for i, x in enumerate(ts):
+            one = f.eval(float(x))
+            assert np.array_equal(one, vec[i]), (t, x)
+            assert np.array_equal(np.signbit(one), np.signbit(vec[i])), (t, x)

@@ -336,7 +336,7 @@ class PatternGenerator:
         s = (t - seg.t0) / d if d > 0.0 else 1.0
         s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
         if seg.zmp_override is not None:
-            zmp = seg.zmp_override.eval_scalar(t)
+            zmp = seg.zmp_override.eval(t)
         else:  # zmp0 + s dzmp, per component
             z0, z1 = seg.zmp0.tolist()
             d0, d1 = seg.dzmp.tolist()

@@ -70,30 +70,31 @@ class PiecewiseLinear:
         tt = np.clip(t, self.times[0], self.times[-1])
         return i, tt - self.times[i]
 
-    def eval(self, t: ArrayLike) -> FloatArray:
-        """Values at ``t``: ``(d,)`` for a scalar ``t``, ``(m, d)`` for ``m`` times."""
-        if np.ndim(t) == 0:
-            return self.eval_scalar(float(t))  # type: ignore[arg-type]
+    def eval(self, t: float | ArrayLike) -> FloatArray:
+        """Values at ``t``: ``(d,)`` for a scalar ``t``, ``(m, d)`` for ``m`` times.
+
+        One rule for both, elementwise the same arithmetic (so bit-identical): ``v_0`` at
+        or before ``t_0``, ``v_{n-1}`` at or after ``t_{n-1}``, else
+        ``v_i + s_i (t - t_i)``. A float takes no vectorized search (the 1 kHz path).
+        """
+        if isinstance(t, float | int):
+            tl = self._tlist
+            if t >= tl[-1]:
+                return self.values[-1].copy()
+            if t <= tl[0]:
+                return self.values[0].copy()
+            i = bisect_right(tl, t) - 1
+            return self.values[i] + self.slopes[i] * (t - tl[i])
         ta = np.asarray(t, dtype=np.float64)
+        if ta.ndim == 0:
+            return self.eval(float(ta))
         if self.times.size == 1:
             return np.broadcast_to(self.values[0], ta.shape + (self.dim,)).copy()
-        i, s = self._index(ta)
-        out: FloatArray = self.values[i] + self.slopes[i] * s[..., None]
-        # values past the last breakpoint (and the right side of jumps) exactly
-        last = ta >= self.times[-1]
-        if np.any(last):
-            out[last] = self.values[-1]
+        k = np.clip(np.searchsorted(self.times, ta, side="right") - 1, 0, self.times.size - 2)
+        out: FloatArray = self.values[k] + self.slopes[k] * (ta - self.times[k])[..., None]
+        out[ta <= self.times[0]] = self.values[0]
+        out[ta >= self.times[-1]] = self.values[-1]  # after: all times equal -> the last
         return out
-
-    def eval_scalar(self, t: float) -> FloatArray:
-        """Fast path of :meth:`eval` for one time (no vectorized search)."""
-        tl = self._tlist
-        if t >= tl[-1]:
-            return self.values[-1].copy()
-        if t <= tl[0]:
-            return self.values[0].copy()
-        i = bisect_right(tl, t) - 1
-        return self.values[i] + self.slopes[i] * (t - tl[i])
 
     def deriv(self, t: ArrayLike) -> FloatArray:
         """Time derivative at ``t`` (right derivative at breakpoints, 0 outside the range)."""
