@@ -114,3 +114,13 @@ def test_invalid() -> None:
         quintic_coeffs(0, 0, 0, 1, 0, 0, 0.0)
     with pytest.raises(ValueError):
         swing_trajectory([0, 0, 0], [1, 0, 0], 0.5, -0.1)
+
+
+def test_unsorted_times_are_evaluated_in_their_order() -> None:
+    traj = swing_trajectory([0, 0, 0], [0.3, 0.05, 0.02], 0.5, 0.05)
+    tau = np.array([0.4, -0.1, 0.3, 0.7, 0.1, 0.25])
+    order = np.argsort(tau)
+    got = traj.eval(tau)
+    want = traj.eval_sorted(tau[order])
+    for g, w in zip(got, want, strict=True):
+        assert np.array_equal(g[order], w)

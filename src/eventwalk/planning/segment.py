@@ -119,10 +119,10 @@ class Segment:
         """The swing foot's position, velocity, acceleration at ``t`` (SSP only)."""
         ov = self.swing_override
         if ov is not None and t >= ov[0]:
-            return ov[1].eval_scalar(t - ov[0])
+            return ov[1].eval(t - ov[0])
         if self.swing_traj is None:
             raise ValueError(f"no swing foot in a {self.kind}")
-        return self.swing_traj.eval_scalar(t - self.t0)
+        return self.swing_traj.eval(t - self.t0)
 
 
 def segment_times(gait: GaitConfig, n: int, t: float) -> list[Segment]:

@@ -110,42 +110,26 @@ class PiecewiseQuintic:
         for arr in (self.breaks, self.coeffs):
             arr.setflags(write=False)
 
-    def eval(self, tau: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Position, velocity, acceleration at local time ``tau`` (scalar: (d,); (m,): (m, d))."""
-        if np.ndim(tau) == 0:
-            return self.eval_scalar(float(np.asarray(tau)))
-        ta = np.asarray(tau, dtype=np.float64)
-        t = np.minimum(np.maximum(ta, 0.0), self.duration)
-        if self.coeffs.shape[0] == 1:
-            out = (t[:, None] ** _POW6) @ self._full[0]
-        else:
-            i = np.searchsorted(self.breaks[1:-1], t, side="right")
-            P = (t - self.breaks[i])[:, None] ** _POW6
-            out = np.einsum("mk,mkd->md", P, self._full[i])
-        d = self.dim
-        pos, vel, acc = out[:, :d], out[:, d : 2 * d], out[:, 2 * d :]
-        late = ta > self.duration
-        if np.any(late):
-            pos[late], vel[late], acc[late] = self._end
-        return pos, vel, acc
+    def eval(self, tau: float | ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Position, velocity, acceleration at local time ``tau``: ``(d,)`` each for a float
+        (the 1 kHz path: a handful of small NumPy operations), ``(m, d)`` for ``(m,)`` times
+        (:meth:`eval_sorted` in increasing order).
 
-    def eval_sorted(self, tau: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """:meth:`eval` for increasing ``tau`` of shape ``(m,)``: one product per piece."""
-        t = np.minimum(np.maximum(tau, 0.0), self.duration)
-        d = self.dim
-        out = np.empty((t.size, 3 * d))
-        cuts = [0, *np.searchsorted(t, self.breaks[1:-1], side="left").tolist(), t.size]
-        for i in range(len(cuts) - 1):
-            lo, hi = cuts[i], cuts[i + 1]
-            if hi > lo:
-                out[lo:hi] = ((t[lo:hi] - self._blist[i])[:, None] ** _POW6) @ self._full[i]
-        late = tau > self.duration
-        if late[-1:].any():
-            out[late] = np.concatenate(self._end)
-        return out[:, :d], out[:, d : 2 * d], out[:, 2 * d :]
-
-    def eval_scalar(self, tau: float) -> tuple[FloatArray, FloatArray, FloatArray]:
-        """Fast path of :meth:`eval` for one time (a handful of small NumPy operations)."""
+        The two paths compute the same polynomial with matrix products of different shapes,
+        which round differently in the last bits: with the float path's arithmetic for the
+        arrays too, a closed-loop walk's log moves by up to 4e-6 (measured with
+        ``benchmarks/regress_walk.py``), so each keeps its own until a change may move
+        numbers.
+        """
+        if not isinstance(tau, float | int):
+            ta = np.asarray(tau, dtype=np.float64)
+            if ta.ndim != 0:
+                order = np.argsort(ta, kind="stable")
+                out = tuple(np.empty((ta.size, self.dim)) for _ in range(3))
+                for dst, src in zip(out, self.eval_sorted(ta[order]), strict=True):
+                    dst[order] = src
+                return out[0], out[1], out[2]
+            tau = float(ta)
         bl = self._blist
         if tau >= bl[-1]:
             p, v, a = self._end
@@ -169,9 +153,25 @@ class PiecewiseQuintic:
         r = M @ self.coeffs[i]
         return r[0], r[1], r[2]
 
+    def eval_sorted(self, tau: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Position, velocity, acceleration ``(m, d)`` at increasing ``tau`` of shape
+        ``(m,)``: one product per piece."""
+        t = np.minimum(np.maximum(tau, 0.0), self.duration)
+        d = self.dim
+        out = np.empty((t.size, 3 * d))
+        cuts = [0, *np.searchsorted(t, self.breaks[1:-1], side="left").tolist(), t.size]
+        for i in range(len(cuts) - 1):
+            lo, hi = cuts[i], cuts[i + 1]
+            if hi > lo:
+                out[lo:hi] = ((t[lo:hi] - self._blist[i])[:, None] ** _POW6) @ self._full[i]
+        late = tau > self.duration
+        if late[-1:].any():
+            out[late] = np.concatenate(self._end)
+        return out[:, :d], out[:, d : 2 * d], out[:, 2 * d :]
+
     def start_state(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Position, velocity and acceleration at ``tau = 0``."""
-        return self.eval_scalar(0.0)
+        return self.eval(0.0)
 
     def end_state(self) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Position, velocity and acceleration at ``tau = T``."""
