@@ -93,11 +93,31 @@ def _geom(body: ET.Element, name: str, **attrs: str) -> ET.Element:
     return ET.SubElement(body, "geom", {"name": name, **attrs})
 
 
+def _link(
+    parent: ET.Element,
+    name: str,
+    pos: Sequence[float] | None,
+    mass: float,
+    com: Sequence[float],
+    inertia: Sequence[float],
+    joints: Sequence[str],
+    params: RobotParams,
+) -> ET.Element:
+    """A body ``name`` at ``pos`` in ``parent`` (``None``: at its origin) with its mass, CoM
+    and principal inertia, moved by ``joints`` (hinges about the body origin)."""
+    attrs = {"name": name} if pos is None else {"name": name, "pos": nums(*pos)}
+    b = ET.SubElement(parent, "body", attrs)
+    _inertial(b, mass, com, inertia)
+    for joint in joints:
+        _joint(b, joint, params)
+    return b
+
+
 def _capsule_link(
     parent: ET.Element,
     name: str,
-    pos: tuple[float, float, float] | None,
-    joints: tuple[str, ...],
+    pos: Sequence[float] | None,
+    joints: Sequence[str],
     params: RobotParams,
     *,
     mass: float,
@@ -110,11 +130,8 @@ def _capsule_link(
     """A limb hanging from its joints at the body origin: the inertia of a solid cylinder
     (``inertia_radius``, ``length``) with its CoM ``com_z`` below, the geom ``{name}_geom`` a
     capsule of ``radius`` along z from ``ends[0]`` to ``ends[1]``. Returns the body."""
-    attrs = {"name": name} if pos is None else {"name": name, "pos": nums(*pos)}
-    b = ET.SubElement(parent, "body", attrs)
-    _inertial(b, mass, (0, 0, com_z), _cyl_inertia(mass, inertia_radius, length))
-    for joint in joints:
-        _joint(b, joint, params)
+    b = _link(parent, name, pos, mass, (0, 0, com_z), _cyl_inertia(mass, inertia_radius, length),
+              joints, params)
     _geom(b, name + "_geom", type="capsule", size=nums(radius),
           fromto=nums(0, 0, ends[0], 0, 0, ends[1]), rgba="0.8 0.8 0.85 1")
     return b
@@ -139,9 +156,8 @@ def _leg(parent: ET.Element, side: Side, params: RobotParams) -> None:
     n = f"{side}_"
     hip_y = sgn * p.hip_spacing / 2.0
 
-    b = ET.SubElement(parent, "body", name=n + "hip_yaw_link", pos=nums(0, hip_y, -p.pelvis_to_hip))
-    _inertial(b, p.mass_hip_yaw, (0, 0, 0.04), _box_inertia(p.mass_hip_yaw, 0.08, 0.08, 0.08))
-    _joint(b, n + "hip_yaw", p)
+    b = _link(parent, n + "hip_yaw_link", (0, hip_y, -p.pelvis_to_hip), p.mass_hip_yaw,
+              (0, 0, 0.04), _box_inertia(p.mass_hip_yaw, 0.08, 0.08, 0.08), (n + "hip_yaw",), p)
     _geom(
         b,
         n + "hip_yaw_geom",
@@ -151,9 +167,8 @@ def _leg(parent: ET.Element, side: Side, params: RobotParams) -> None:
         rgba="0.35 0.35 0.4 1",
     )
 
-    b = ET.SubElement(b, "body", name=n + "hip_roll_link")
-    _inertial(b, p.mass_hip_roll, (0, 0, 0), _box_inertia(p.mass_hip_roll, 0.1, 0.1, 0.1))
-    _joint(b, n + "hip_roll", p)
+    b = _link(b, n + "hip_roll_link", None, p.mass_hip_roll, (0, 0, 0),
+              _box_inertia(p.mass_hip_roll, 0.1, 0.1, 0.1), (n + "hip_roll",), p)
     _geom(b, n + "hip_roll_geom", type="box", size=nums(0.05, 0.045, 0.05), rgba="0.35 0.35 0.4 1")
 
     lt = p.thigh_length
@@ -165,9 +180,8 @@ def _leg(parent: ET.Element, side: Side, params: RobotParams) -> None:
                       length=ls, com_z=-0.4 * ls, inertia_radius=0.045, radius=0.045,
                       ends=(-0.04, -ls + 0.07))
 
-    b = ET.SubElement(b, "body", name=n + "ankle_link", pos=nums(0, 0, -ls))
-    _inertial(b, p.mass_ankle, (0, 0, 0), _box_inertia(p.mass_ankle, 0.05, 0.05, 0.05))
-    _joint(b, n + "ankle_pitch", p)
+    b = _link(b, n + "ankle_link", (0, 0, -ls), p.mass_ankle, (0, 0, 0),
+              _box_inertia(p.mass_ankle, 0.05, 0.05, 0.05), (n + "ankle_pitch",), p)
     # inside the foot's housing: visual only
     _geom(
         b,
@@ -187,12 +201,9 @@ def _leg(parent: ET.Element, side: Side, params: RobotParams) -> None:
     heel_len = x_toe - x_back
     w = p.sole_width
     t = p.sole_thickness
-    foot = ET.SubElement(b, "body", name=n + "foot")
     heel_cx = 0.5 * (x_back + x_toe)
-    _inertial(
-        foot, p.mass_foot, (heel_cx, 0, -0.6 * ha), _box_inertia(p.mass_foot, heel_len, w, 0.8 * ha)
-    )
-    _joint(foot, n + "ankle_roll", p)
+    foot = _link(b, n + "foot", None, p.mass_foot, (heel_cx, 0, -0.6 * ha),
+                 _box_inertia(p.mass_foot, heel_len, w, 0.8 * ha), (n + "ankle_roll",), p)
     sole_heel, sole_toe = sole_geom_names(side)
     _geom(
         foot,
@@ -232,9 +243,8 @@ def _leg(parent: ET.Element, side: Side, params: RobotParams) -> None:
     )
 
     tl = p.toe_length
-    toe = ET.SubElement(foot, "body", name=n + "toe", pos=nums(x_toe, 0, -ha))
-    _inertial(toe, p.mass_toe, (tl / 2, 0, t / 2), _box_inertia(p.mass_toe, tl, w, t))
-    _joint(toe, n + "toe", p)
+    toe = _link(foot, n + "toe", (x_toe, 0, -ha), p.mass_toe, (tl / 2, 0, t / 2),
+                _box_inertia(p.mass_toe, tl, w, t), (n + "toe",), p)
     _geom(
         toe,
         sole_toe,
@@ -272,10 +282,8 @@ def _arm(parent: ET.Element, side: Side, params: RobotParams) -> None:
 def _head(parent: ET.Element, params: RobotParams) -> None:
     p = params
     r = 0.10
-    b = ET.SubElement(parent, "body", name="head", pos=nums(0, 0, p.neck_height))
-    _inertial(b, p.mass_head, (0, 0, 0.11), (0.4 * p.mass_head * r * r,) * 3)
-    _joint(b, "head_pan", p)
-    _joint(b, "head_tilt", p)
+    b = _link(parent, "head", (0, 0, p.neck_height), p.mass_head, (0, 0, 0.11),
+              (0.4 * p.mass_head * r * r,) * 3, ("head_pan", "head_tilt"), p)
     _geom(b, "head_geom", type="sphere", size=nums(r), pos=nums(0, 0, 0.11), rgba="0.8 0.8 0.85 1")
 
 
@@ -314,10 +322,8 @@ def add_upper_body(world: ET.Element, params: RobotParams) -> None:
         ub, "site", name="imu", pos=nums(0, 0, p.imu_height), size=nums(0.015), rgba="0 0 1 1"
     )
 
-    pelvis = ET.SubElement(ub, "body", name="pelvis")
-    _inertial(pelvis, p.mass_pelvis, (0, 0, -0.05), _box_inertia(p.mass_pelvis, 0.16, 0.28, 0.12))
-    _joint(pelvis, "pelvis_yaw", p)
-    _joint(pelvis, "pelvis_roll", p)
+    pelvis = _link(ub, "pelvis", None, p.mass_pelvis, (0, 0, -0.05),
+                   _box_inertia(p.mass_pelvis, 0.16, 0.28, 0.12), ("pelvis_yaw", "pelvis_roll"), p)
     _geom(
         pelvis,
         "pelvis_geom",
