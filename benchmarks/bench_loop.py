@@ -101,8 +101,8 @@ def measure(steps: int, replans: bool) -> dict[str, float]:
 
 
 _CONTROLLER_STAGES = (
-    # (label, the called object's attribute of the controller ("": itself), method, nested in
-# the row above)
+    # (label, the called object's attribute of the controller ("": itself, "module": the
+    # controller's module, for a stage function it calls), method, nested in the row above)
     ("contact", "contacts", "update", False),
     ("phase machine", "machine", "update", False),
     ("pattern sample", "pattern", "sample", True),
@@ -116,8 +116,8 @@ _CONTROLLER_STAGES = (
     ("leg IK (2 calls, 1 in feedforward)", "", "_solve_legs", False),
     ("CoM match", "", "_match_com", False),
     ("feedforward (its targets and IK too)", "", "_feedforward", False),
-    ("phase feedback", "", "_phase_feedback", False),
-    ("telemetry", "", "_telemetry", False),
+    ("phase feedback", "module", "phase_feedback", False),
+    ("telemetry", "module", "telemetry", False),
 )
 _SIMULATOR_PARTS = ("read_sensors", "apply", "step", "check")
 
@@ -148,8 +148,9 @@ def stages(steps: int) -> None:
 
         setattr(obj, name, wrapper)
 
+    module = sys.modules[type(ctl).__module__]
     for label, path, name, _ in _CONTROLLER_STAGES:
-        timed(getattr(ctl, path) if path else ctl, name, label)
+        timed(module if path == "module" else getattr(ctl, path) if path else ctl, name, label)
     timed(ctl, "step", "controller step")
     for name in _SIMULATOR_PARTS:
         timed(sim, name, f"simulator {name}")

@@ -121,7 +121,7 @@ class PiecewiseQuintic:
         ``benchmarks/regress_walk.py``), so each keeps its own until a change may move
         numbers.
         """
-        if not isinstance(tau, float | int):
+        if not isinstance(tau, float):  # the 1 kHz caller's type first
             ta = np.asarray(tau, dtype=np.float64)
             if ta.ndim != 0:
                 order = np.argsort(ta, kind="stable")

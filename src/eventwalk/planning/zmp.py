@@ -77,7 +77,7 @@ class PiecewiseLinear:
         or before ``t_0``, ``v_{n-1}`` at or after ``t_{n-1}``, else
         ``v_i + s_i (t - t_i)``. A float takes no vectorized search (the 1 kHz path).
         """
-        if isinstance(t, float | int):
+        if isinstance(t, float):  # the 1 kHz caller's type first
             tl = self._tlist
             if t >= tl[-1]:
                 return self.values[-1].copy()

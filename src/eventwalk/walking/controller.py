@@ -54,7 +54,7 @@ from eventwalk.phases.common import command_from_sample
 from eventwalk.phases.machine import PhaseMachine
 from eventwalk.planning.footsteps import plan_straight
 from eventwalk.planning.height_plan import HeightPlan
-from eventwalk.planning.leg_reach import REACH_MARGIN, LegMargins, LegReach
+from eventwalk.planning.leg_reach import REACH_MARGIN, LegReach
 from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.records import CommandRecord, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
@@ -205,10 +205,11 @@ class WalkingController:
         self._q_last = sol.q
         self.joint_limit |= sol.limited
         self.limited_joints.update(sol.limited_joints)
-        self._feedback = self._phase_feedback(
-            est, lowering, support, self._leg_margins(cmd, targets)
+        leg = None if self.reach is None else leg_margins(self.reach, self.robot, cmd, targets)
+        self._feedback = phase_feedback(
+            est, lowering, self._feedback, self.robot.ankle_height, support, leg
         )
-        self.telemetry = self._telemetry(cmd, contact, est, offsets, com, sol.limited)
+        self.telemetry = telemetry(cmd, contact, est, offsets, com, sol.limited)
         return CommandRecord(sol.q, qd)
 
     def _estimate(self, s: SensorRecord, cmd: Command, contact: Contact) -> Estimate:
@@ -350,24 +351,3 @@ class WalkingController:
             self._qd = (qn - qn_prev) / self.dt
         self._qn_prev = qn
         return self._qd.copy()
-
-    def _leg_margins(self, cmd: Command, x: LegTargets) -> LegMargins | None:
-        """In a glide of ``impact+glide+height``: the legs' margins
-        (:func:`stages.leg_margins`)."""
-        if self.reach is None:
-            return None
-        return leg_margins(self.reach, self.robot, cmd, x)
-
-    def _phase_feedback(
-        self, est: Estimate, lowering: SwingLowering | None,
-        support: tuple[tuple[Side, FootSupport], ...] = (), leg: LegMargins | None = None,
-    ) -> PhaseFeedback:
-        """The phases' feedback for the next cycle (:func:`stages.phase_feedback`)."""
-        return phase_feedback(est, lowering, self._feedback, self.robot.ankle_height,
-                              support, leg)
-
-    def _telemetry(
-        self, cmd: Command, contact: Contact, est: Estimate, offsets: FootOffsets,
-        com: ComMatch, limited: bool,
-    ) -> Telemetry:
-        return telemetry(cmd, contact, est, offsets, com, limited)
