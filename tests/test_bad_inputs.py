@@ -405,9 +405,10 @@ def _executor(*a: Any) -> Any:
 
 
 def _terrain(fn: str, *a: Any) -> Callable[[], Any]:
-    from eventwalk.sim import terrain
+    from eventwalk.sim import terrain, terrain_file
 
-    return lambda: getattr(terrain, fn)(*a)
+    module = terrain_file if fn in ("parse_terrain", "load_toml") else terrain
+    return lambda: getattr(module, fn)(*a)
 
 
 def _paths(*outputs: Any, inputs: Any = ()) -> Callable[[], Any]:
