@@ -21,6 +21,8 @@ import dataclasses
 from eventwalk.config import RunConfig
 
 BEYOND_PAPER: tuple[str, ...] = (
+    "events.capture_step",
+    "events.stub_relift",
     "events.partial_foothold",
     "events.glide_deadband",
 )

@@ -114,12 +114,17 @@ class PhaseFeedback(NamedTuple):
             :mod:`eventwalk.control.foot_support`), usually none.
         margins: the legs' vertical margins of the glide's command (swing reach, stance
             room; ``impact+glide+height`` only, else ``None``).
+        com_error: the estimated whole-body CoM less the command's (x, y) [m] (``None``
+            before the first cycle; the capture step's input).
+        zmp_error: the measured ZMP less the commanded one (x, y) [m] (``None``: no ZMP).
     """
 
     feet_measured: dict[Side, Vec3]
     swing_offset: dict[Side, float]
     support: tuple[tuple[Side, FootSupport], ...] = ()
     margins: LegMargins | None = None
+    com_error: tuple[float, float] | None = None
+    zmp_error: tuple[float, float] | None = None
 
 
 NO_FEEDBACK = PhaseFeedback({}, {s: 0.0 for s in SIDES})

@@ -32,12 +32,14 @@ from eventwalk.phases.base import (
     StepEvent,
     StepInfo,
 )
+from eventwalk.phases.capture_step import CaptureStep
 from eventwalk.phases.dsp import DSP
 from eventwalk.phases.glide import Glide
 from eventwalk.phases.glide_height import HeightGlide
 from eventwalk.phases.impact import Impact
 from eventwalk.phases.partial_foothold import PartialFoothold
 from eventwalk.phases.ssp import SSP
+from eventwalk.phases.stub import StubRelift
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
 from eventwalk.types import PhaseName, Side
 
@@ -65,7 +67,8 @@ class PhaseMachine:
         self.pattern = pattern
         self.phases: dict[PhaseName, Phase] = {
             PhaseName.DSP: DSP(),
-            PhaseName.SSP: SSP(cfg.impact_enabled, cfg.glide_enabled),
+            PhaseName.SSP: SSP(cfg.impact_enabled, cfg.glide_enabled,
+                               StubRelift(cfg.events) if cfg.events.stub_relift else None),
             PhaseName.IMPACT: Impact(),
             PhaseName.GLIDE: HeightGlide(cfg.height) if cfg.height_enabled else Glide(),
         }
@@ -76,6 +79,11 @@ class PhaseMachine:
             if ev.partial_foothold and cfg.impact_enabled else None
         )
         """Beyond the paper: the ZMP kept on a partial foothold (event-based modes)."""
+        self.capture: CaptureStep | None = (
+            CaptureStep(ev, cfg.gait.cog_height, cfg.sim.control_dt)
+            if ev.capture_step and cfg.impact_enabled else None
+        )
+        """Beyond the paper: footholds moved with the measured DCM (event-based modes)."""
         self.ctx = PhaseContext(cfg=cfg, pattern=pattern)
         self.current: Phase = self.phases[PhaseName.DSP]
         self.pending: list[StepInfo] = []
@@ -117,6 +125,8 @@ class PhaseMachine:
             self.current.enter(ctx, sample)
             sample = self.pattern.sample(t)
         if self.partial is not None and self.partial.apply(ctx, self.current.name):
+            sample = self.pattern.sample(t)
+        if self.capture is not None and self.capture.apply(ctx, self.current.name):
             sample = self.pattern.sample(t)
         cmd = self.current.command(ctx, sample)
         if folded:

@@ -33,6 +33,7 @@ from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps
 from eventwalk.planning.segment import Segment, assign_geometry, segment_times
 from eventwalk.planning.support_limits import SupportLimit
 from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory
+from eventwalk.planning.swing_retarget import MIN_REST, relift_swing, retarget_swing
 from eventwalk.planning.zmp import PiecewiseLinear
 from eventwalk.types import LEFT, FloatArray, Side
 
@@ -278,6 +279,46 @@ class Timeline:
             q[2] = p[2]
             self.footsteps[j] = self.footsteps[j].with_pos(q)
         self._assign_geometry()
+
+    def shift_footholds(self, step: int, dxy: ArrayLike, t: float) -> None:
+        """Move foothold ``step`` and every later one by ``dxy = (dx, dy)`` (the capture
+        step, :mod:`~eventwalk.phases.capture_step`); a swing towards foothold ``step``
+        running at ``t`` is re-aimed from its state at ``t``
+        (:func:`~eventwalk.planning.swing_retarget.retarget_swing`), so it does not jump."""
+        d = np.zeros(3)
+        d[:2] = np.asarray(dxy, dtype=np.float64).reshape(2)
+        if not 0 <= step < len(self.footsteps):
+            raise ValueError(f"no step {step}")
+        seg = self.segment_at(t)
+        src = self._swing_at(seg, step, t)
+        for j in range(step, len(self.footsteps)):
+            self.footsteps[j] = self.footsteps[j].with_pos(self.footsteps[j].pos + d)
+        self._assign_geometry()
+        if src is not None:
+            end = self.footsteps[step].pos[:2]
+            seg.swing_override = (t, retarget_swing(src[0], t - src[1], end))
+
+    def relift_swing(self, t: float, lift: float) -> None:
+        """Lift the swing foot running at ``t`` over what it touched, then on to its foothold
+        by the SSP's end (:func:`~eventwalk.planning.swing_retarget.relift_swing`; the stub
+        response, :mod:`~eventwalk.phases.stub`)."""
+        seg = self.segment_at(t)
+        src = self._swing_at(seg, seg.step, t)
+        if src is None:
+            raise ValueError(f"no swing foot to re-lift at t = {t} ({seg.kind})")
+        end = self.footsteps[seg.step].pos
+        seg.swing_override = (t, relift_swing(src[0], t - src[1], seg.ramp_t1 - t, end, lift))
+
+    @staticmethod
+    def _swing_at(seg: Segment, step: int, t: float) -> tuple[PiecewiseQuintic, float] | None:
+        """The trajectory the swing foot of ``seg`` (towards foothold ``step``) follows at
+        ``t`` and its start time; ``None`` if there is none or too little of it is left."""
+        if seg.kind != "SSP" or seg.step != step or seg.ramp_t1 - t <= MIN_REST:
+            return None
+        ov = seg.swing_override
+        if ov is not None and t >= ov[0]:
+            return ov[1], ov[0]
+        return (seg.swing_traj, seg.t0) if seg.swing_traj is not None else None
 
     def limit_support(self, side: Side, t: float, limit: SupportLimit) -> None:
         """Keep the ZMP planned on foot ``side`` in ``limit`` (eq. S3 of

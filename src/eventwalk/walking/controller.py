@@ -207,7 +207,8 @@ class WalkingController:
         self.limited_joints.update(sol.limited_joints)
         leg = None if self.reach is None else leg_margins(self.reach, self.robot, cmd, targets)
         self._feedback = phase_feedback(
-            est, lowering, self._feedback, self.robot.ankle_height, support, leg
+            est, lowering, self._feedback, self.robot.ankle_height, support, leg, com.model_com,
+            (float(cmd.zmp[0]), float(cmd.zmp[1])),
         )
         self.telemetry = telemetry(cmd, contact, est, offsets, com, sol.limited)
         return CommandRecord(sol.q, qd)

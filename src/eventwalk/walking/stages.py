@@ -221,21 +221,29 @@ def leg_margins(
 def phase_feedback(
     est: Estimate, lowering: SwingLowering | None, previous: PhaseFeedback,
     ankle_height: float, support: tuple[tuple[Side, FootSupport], ...] = (),
-    leg: LegMargins | None = None,
+    leg: LegMargins | None = None, model_com: Vec3 | None = None,
+    zmp_ref: XY | None = None,
 ) -> PhaseFeedback:
     """Where the feet are (ground points by the kinematics from the supporting foot), the
-    latest lowering of each foot (``previous``'s, updated), the partial footholds and the
-    legs' margins, for the phases of the next cycle."""
+    latest lowering of each foot (``previous``'s, updated), the partial footholds, the legs'
+    margins and the estimated CoM's and measured ZMP's errors against the command's
+    (``model_com``, ``zmp_ref``), for the phases of the next cycle."""
     ah = ankle_height
     al, ar = est.ankle_left, est.ankle_right
     offset = previous.swing_offset
     if lowering is not None:
         offset = {**offset, lowering.side: lowering.offset}
+    com_error = None if model_com is None else (
+        est.com[0] - model_com[0], est.com[1] - model_com[1])
+    zx, zy = est.zmp
+    zmp_error = None if zmp_ref is None or zx != zx else (zx - zmp_ref[0], zy - zmp_ref[1])
     return PhaseFeedback(
         {LEFT: (al[0], al[1], al[2] - ah), RIGHT: (ar[0], ar[1], ar[2] - ah)},
         offset,
         support,
         leg,
+        com_error,
+        zmp_error,
     )
 
 
