@@ -1,0 +1,130 @@
+"""The tunables of contact detection and the event phases (method.md §5, paper eqs. 2-10),
+and of the responses beyond the paper (partial footholds, the glide's deadband, the capture
+step, the stub re-lift): the ``events`` section of :class:`~eventwalk.config.RunConfig`,
+typed and validated like the others (:mod:`eventwalk.checks`)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Annotated
+
+from eventwalk.checks import Range, validate_fields
+
+
+@dataclass(frozen=True)
+class EventConfig:
+    """Contact detection and the event phases (method.md §5, paper eqs. 2-10)."""
+
+    contact_force: Annotated[float, Range(1.0, 600.0, "N")] = 60.0
+    """F/T normal force above which a foot is in contact [N]."""
+    contact_touch: Annotated[float, Range(0.1, 600.0, "N")] = 2.0
+    """Sole switch force above which a sole area reports contact [N] (a switch: a foot
+    resting on the ground with no load yet must register, or every on-time touchdown of a
+    lag-free swing would start a glide)."""
+    contact_debounce: Annotated[int, Range(1, 50)] = 3
+    """Consecutive cycles a contact must persist before it counts."""
+    liftoff_ignore: Annotated[float, Range(0.0, 0.9)] = 0.3
+    """Share of the SSP at its start during which contact is ignored (lift-off)."""
+    safety_margin: Annotated[float, Range(0.0, 0.1, "m")] = 0.03
+    """ZMP safety margin behind the stance foot's front edge in the glide phase, eq. (4) [m]."""
+    energy_k: Annotated[float, Range(0.0, 2.0)] = 0.75
+    """Heuristic factor ``k`` of eq. (8)."""
+    replan_glide_time: Annotated[float, Range(0.0, 5.0, "s")] = 0.2
+    """Glide duration above which footstep ``n+1`` is replanned, eq. (10) [s]."""
+    t_min: Annotated[float, Range(0.001, 0.5, "s")] = 0.001
+    """Minimum DSP duration ``t_min`` of eq. (3) [s] (one control cycle)."""
+    glide_lower_speed: Annotated[float, Range(0.0, 2.0, "m/s")] = 0.5
+    """Speed at which the force control lowers a gliding swing foot at most [m/s]."""
+    glide_force_gain: Annotated[float, Range(0.0, 0.1, "m / (N s)")] = 3e-3
+    """Vertical admittance ``K_F`` lowering a gliding swing foot [m / (N s)]: with the load
+    shifting towards the foot over a DSP's duration it reaches ``glide_lower_speed`` after
+    about a quarter of it."""
+    glide_blend_time: Annotated[float, Range(0.0, 1.0, "s")] = 0.0
+    """Time over which the swing foot's eq. (8) motion is blended in at the glide start
+    [s]. 0 (the default) is the paper's rule unblended: the foot starts moving with the
+    CoG at once. A blend softens the foot's landing after a glide of a few milliseconds,
+    but it leaves the foot behind the CoG in long glides (drops of 6-9 cm fall with 0.1 s);
+    with the swing height feedback (``ControlConfig.swing_height_gain``) such short glides
+    no longer occur on flat ground."""
+    glide_lateral: bool = True
+    """Apply the orbital-energy foothold rule (eqs. 7-9) in the frontal plane too (the paper
+    derives it in the sagittal plane, "equivalent for the frontal plane"): without it the
+    CoG's sideways drift during a long glide tips the robot over its landing foot."""
+    glide_body_share: Annotated[float, Range(0.0, 1.0)] = 0.5
+    """Share of a gliding swing foot's descent by which the upper body is lowered too (as
+    the DSP's force-difference law shares it between the legs)."""
+    nominal_window: Annotated[float, Range(0.0, 0.2, "s")] = 0.04
+    """A touchdown this close to the planned end of the SSP is reported ``nominal`` [s]."""
+    stop_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.05
+    """Duration of the impact phase's stop trajectory of the swing foot [s] (at most the
+    rest of the SSP)."""
+    partial_foothold: bool = False
+    """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): keep the ZMP on the part of a
+    standing foot's sole that carries load when its CoP cannot reach the reference (a heel
+    or toe on an edge; control/foot_support.py, phases/partial_foothold.py). Event-based
+    modes only. Off by default (``eventwalk.paper.EXPERIMENTAL``): measured, it breaks the
+    paper's platform protocol at 6 cm and the obstacle scenario at 5.5-7 cm (docs/results.md)."""
+    glide_deadband: bool = False
+    """Beyond the paper: the glide's foothold rule (eq. 8) is weighted by how far the swing
+    foot has been lowered, zero within ``deadband_height`` (planning/deadband.py). Off by
+    default (``eventwalk.paper.EXPERIMENTAL``): measured, it ties the paper's controller on
+    the benchmark (4 courses per family, seeds 0 and 1) and walks one obstacle height fewer
+    (docs/results.md)."""
+    deadband_height: Annotated[float, Range(0.0, 0.05, "m")] = 0.01
+    """Descent below the planned height that moves no foothold [m]."""
+    deadband_ramp: Annotated[float, Range(0.0, 0.05, "m")] = 0.01
+    """Further descent over which the rule is blended in [m]."""
+    partial_cop_error: Annotated[float, Range(0.005, 0.1, "m")] = 0.03
+    """CoP error along the sole above which a loaded foot counts as partially supported [m]."""
+    partial_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.04
+    """How long that error must last [s]."""
+    partial_load: Annotated[float, Range(0.0, 1.0)] = 0.6
+    """Share of the robot's weight the foot must carry for the test."""
+    partial_margin: Annotated[float, Range(0.0, 0.05, "m")] = 0.015
+    """The ZMP is kept this far inside the supported part of the sole [m]."""
+    capture_step: bool = True
+    """Beyond the paper: in the SSP, while the ZMP cannot follow its reference, the running
+    step's foothold (and every later one) moves to capture the measured error of the CoM's
+    divergent component (eqs. C1-C4, phases/capture_step.py); event-based modes only."""
+    capture_deadband: Annotated[float, Range(0.0, 0.2, "m")] = 0.02
+    """DCM error that moves no foothold [m] (above the error of undisturbed walking)."""
+    capture_speed: Annotated[float, Range(0.0, 5.0, "m/s")] = 1.0
+    """Speed limit of that motion [m/s]."""
+    capture_max_x: Annotated[float, Range(0.0, 0.3, "m")] = 0.15
+    """Largest foothold shift along the walk per step [m]."""
+    capture_max_y: Annotated[float, Range(0.0, 0.3, "m")] = 0.08
+    """Largest sideways foothold shift per step [m]."""
+    capture_min_width: Annotated[float, Range(0.0, 0.3, "m")] = 0.14
+    """Sideways distance the swing foot's foothold keeps from the stance foot [m]."""
+    capture_until: Annotated[float, Range(0.0, 1.0)] = 0.7
+    """Share of the SSP after which the foothold is no longer moved."""
+    capture_zmp_error: Annotated[float, Range(0.0, 0.2, "m")] = 0.03
+    """Measured ZMP behind the commanded one, against the DCM error, beyond which the foot
+    counts as unable to stop the CoG [m] (eq. C4)."""
+    capture_zmp_time: Annotated[float, Range(0.0, 0.5, "s")] = 0.03
+    """How long that must last before the foothold moves [s]."""
+    capture_settle: Annotated[float, Range(0.0, 0.5, "s")] = 0.05
+    """Time into the SSP at which the CoM error's measurement starts (``e_0``) [s]: the
+    estimate settles on the new stance foot."""
+    capture_filter: Annotated[float, Range(0.001, 1.0, "s")] = 0.02
+    """Time constant of the CoM error's rate filter [s]; the foothold moves from
+    ``capture_settle + capture_filter`` into the SSP."""
+    stub_relift: bool = True
+    """Beyond the paper: a swing contact far from the foothold is a stub: the foot is lifted
+    over it and goes on to its foothold (eqs. R0-R1, phases/stub.py); event-based modes."""
+    stub_distance: Annotated[float, Range(0.0, 1.0, "m")] = 0.1
+    """A contact this far from the foothold (horizontally) or further is a stub [m]."""
+    stub_lift: Annotated[float, Range(0.0, 0.2, "m")] = 0.04
+    """How high above where it touched the foot is lifted [m]."""
+    stub_rest: Annotated[float, Range(0.0, 1.0, "s")] = 0.12
+    """A stub needs at least this much of the SSP left [s] (else: an early contact)."""
+    stub_ignore: Annotated[float, Range(0.0, 0.5, "s")] = 0.05
+    """Contacts ignored after a re-lift while the foot lifts off [s]."""
+    stub_max: Annotated[int, Range(0, 10)] = 2
+    """Re-lifts per step at most."""
+    capture_replan: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
+    """Foothold motion after which the CoG is replanned [m]."""
+
+    def validate(self) -> None:
+        """Raise :class:`ConfigError` unless every field is in its range."""
+        validate_fields(self, "events")
