@@ -251,3 +251,20 @@ def test_ctrl_c_of_the_cli_keeps_the_finished_runs(tmp_path: Path) -> None:
     else:
         os.killpg(proc.pid, signal.SIGKILL)
         pytest.fail("worker processes outlived the interrupted sweep")
+
+
+def test_the_source_digest_covers_the_controller_and_the_simulation() -> None:
+    """Every eventwalk module the controller, the simulator and the terrain import is in the
+    digest of the store keys (an edit in any of them must not reuse stored results), but the
+    validation of the configuration (it rejects values, it computes none)."""
+    code = ("import sys, eventwalk.walking.controller, eventwalk.sim.simulator, "
+            "eventwalk.sim.terrain; "
+            "print(' '.join(m for m in sys.modules if m.startswith('eventwalk.')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.split()
+    root = Path(scenarios.__file__).resolve().parents[1]
+    covered = {(root / e).resolve() for e in scenarios._RUN_CODE}
+    for name in set(out) - {"eventwalk.checks", "eventwalk.cross_checks"}:
+        path = root.joinpath(*name.split(".")[1:])
+        f = (path / "__init__.py") if path.is_dir() else path.with_suffix(".py")
+        assert any(f == c or c in f.parents for c in covered), name
