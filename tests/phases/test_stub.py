@@ -23,12 +23,12 @@ DT = 0.001
 
 def test_relift_swing_by_hand() -> None:
     swing = swing_trajectory([0.0, 0.1, 0.0], [0.3, 0.1, 0.0], 0.6, 0.05)
-    p0, v0, a0 = swing.eval_scalar(0.2)
+    p0, v0, a0 = swing.eval(0.2)
     new = relift_swing(swing, 0.2, 0.4, [0.3, 0.1, 0.0], 0.04)
-    for a, b in zip((p0, v0, a0), new.eval_scalar(0.0), strict=True):
+    for a, b in zip((p0, v0, a0), new.eval(0.0), strict=True):
         np.testing.assert_allclose(b, a, atol=1e-12)  # continuous where it stubbed
     # at half the rest it is at rest 4 cm above where it touched, at the end at the foothold
-    p, v, _ = new.eval_scalar(0.2)
+    p, v, _ = new.eval(0.2)
     assert p[2] == pytest.approx(float(p0[2]) + 0.04) and v[2] == pytest.approx(0.0, abs=1e-12)
     np.testing.assert_allclose(new.end_state()[0], [0.3, 0.1, 0.0], atol=1e-12)
 

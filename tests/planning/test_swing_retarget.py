@@ -14,7 +14,7 @@ SWING = swing_trajectory([0.0, 0.1, 0.0], [0.3, 0.1, 0.02], 0.6, 0.05)
 @pytest.mark.parametrize("tau0", [0.05, 0.2, 0.3, 0.45, 0.59])
 def test_the_state_is_continuous_where_it_is_re_aimed(tau0: float) -> None:
     new = retarget_swing(SWING, tau0, [0.42, 0.03])
-    for a, b in zip(SWING.eval_scalar(tau0), new.eval_scalar(0.0), strict=True):
+    for a, b in zip(SWING.eval(tau0), new.eval(0.0), strict=True):
         np.testing.assert_allclose(b, a, atol=1e-12)
 
 
@@ -35,7 +35,7 @@ def test_the_horizontal_motion_is_one_quintic_to_the_new_end() -> None:
     # by hand for a swing at rest in x (re-aimed at its start), the rest-to-rest quintic
     # x(s) = x0 + D (10 u^3 - 15 u^4 + 6 u^5), u = s / T, at u = 1/2: x0 + D/2
     new = retarget_swing(SWING, 0.0, [0.5, 0.1])
-    assert new.eval_scalar(0.3)[0][0] == pytest.approx(0.25)
+    assert new.eval(0.3)[0][0] == pytest.approx(0.25)
 
 
 def test_too_little_swing_left_is_refused() -> None:

@@ -2,20 +2,17 @@
 
 Modules: :mod:`.footsteps` (footholds), :mod:`.zmp` (piecewise-linear ZMP reference),
 :mod:`.swing_foot` (quintics), :mod:`.load` (load distribution), :mod:`.three_mass` (eq. 1),
-:mod:`.collocation` (the CoG boundary value problem), :mod:`.timeline` (phase segments) and
+:mod:`.bspline` (cubic B-splines), :mod:`.collocation` (the CoG boundary value problem),
+:mod:`.segment` (phase segments), :mod:`.timeline` (their references and editing) and
 :mod:`.pattern` (the pattern generator).
 """
 
-from eventwalk.planning.collocation import (
-    CollocationGrid,
-    EndRow,
-    SplineTrajectory,
-    bspline_basis,
-    solve_bvp,
-)
+from eventwalk.planning.bspline import SplineTrajectory, bspline_basis
+from eventwalk.planning.collocation import CollocationGrid, EndRow, solve_bvp
 from eventwalk.planning.footsteps import Footstep, other_side, plan_straight
 from eventwalk.planning.load import load_share_left, support_share_left
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
+from eventwalk.planning.segment import Segment
 from eventwalk.planning.swing_foot import (
     PiecewiseQuintic,
     quintic,
@@ -31,7 +28,7 @@ from eventwalk.planning.three_mass import (
     zmp_error_weight,
     zmp_from_masses,
 )
-from eventwalk.planning.timeline import References, Segment, Timeline
+from eventwalk.planning.timeline import References, Timeline
 from eventwalk.planning.zmp import PiecewiseLinear, between_feet, stance_zmp
 
 __all__ = [

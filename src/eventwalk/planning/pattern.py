@@ -48,9 +48,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eventwalk.config import CollocationConfig, GaitConfig
-from eventwalk.planning.collocation import CollocationGrid, EndRow, SplineTrajectory
+from eventwalk.planning.bspline import SplineTrajectory
+from eventwalk.planning.collocation import CollocationGrid, EndRow
 from eventwalk.planning.footsteps import Footstep
 from eventwalk.planning.height_plan import HeightPlan
+from eventwalk.planning.segment import Segment
 from eventwalk.planning.swing_foot import PiecewiseQuintic
 from eventwalk.planning.three_mass import (
     ThreeMassParams,
@@ -58,7 +60,7 @@ from eventwalk.planning.three_mass import (
     ode_rhs,
     zmp_error_weight,
 )
-from eventwalk.planning.timeline import References, Segment, Timeline
+from eventwalk.planning.timeline import References, Timeline
 from eventwalk.planning.zmp import PiecewiseLinear
 from eventwalk.types import LEFT, FloatArray, Side
 
@@ -334,7 +336,7 @@ class PatternGenerator:
         s = (t - seg.t0) / d if d > 0.0 else 1.0
         s = 0.0 if s < 0.0 else (1.0 if s > 1.0 else s)
         if seg.zmp_override is not None:
-            zmp = seg.zmp_override.eval_scalar(t)
+            zmp = seg.zmp_override.eval(t)
         else:  # zmp0 + s dzmp, per component
             z0, z1 = seg.zmp0.tolist()
             d0, d1 = seg.dzmp.tolist()

@@ -34,7 +34,7 @@ def retarget_swing(traj: PiecewiseQuintic, tau0: float, end_xy: ArrayLike) -> Pi
     rest = traj.duration - tau0
     if rest < MIN_REST:
         raise ValueError(f"only {rest:.4f} s of the swing is left to re-aim")
-    p, v, a = traj.eval_scalar(max(tau0, 0.0))
+    p, v, a = traj.eval(max(tau0, 0.0))
     cxy = quintic_coeffs(p[:2], v[:2], a[:2], np.asarray(end_xy, dtype=np.float64), 0.0, 0.0,
                          rest)
     inner = [float(b) - tau0 for b in traj.breaks[1:-1] if b - tau0 > MIN_REST
@@ -44,8 +44,8 @@ def retarget_swing(traj: PiecewiseQuintic, tau0: float, end_xy: ArrayLike) -> Pi
     for k in range(len(breaks) - 1):
         s0, s1 = breaks[k], breaks[k + 1]
         xy0, xy1 = quintic_eval(cxy, s0), quintic_eval(cxy, s1)
-        z0 = traj.eval_scalar(tau0 + s0)
-        z1 = traj.eval_scalar(tau0 + s1) if k < len(breaks) - 2 else traj.end_state()
+        z0 = traj.eval(tau0 + s0)
+        z1 = traj.eval(tau0 + s1) if k < len(breaks) - 2 else traj.end_state()
         coeffs[k, :, :2] = quintic_coeffs(xy0[0], xy0[1], xy0[2], xy1[0], xy1[1], xy1[2], s1 - s0)
         coeffs[k, :, 2:] = quintic_coeffs(z0[0][2], z0[1][2], z0[2][2], z1[0][2], z1[1][2],
                                           z1[2][2], s1 - s0)
@@ -66,7 +66,7 @@ def relift_swing(
     if rest < 2.0 * MIN_REST:
         raise ValueError(f"only {rest:.4f} s of the swing is left to re-lift")
     e = np.asarray(end, dtype=np.float64).reshape(3)
-    p, v, a = traj.eval_scalar(max(tau0, 0.0))
+    p, v, a = traj.eval(max(tau0, 0.0))
     half = 0.5 * rest
     apex = max(float(p[2]), float(e[2])) + lift
     cxy = quintic_coeffs(p[:2], v[:2], a[:2], e[:2], 0.0, 0.0, rest)
