@@ -306,6 +306,23 @@ class EventConfig:
     """Re-lifts per step at most."""
     capture_replan: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
     """Foothold motion after which the CoG is replanned [m]."""
+    edge_hold: bool = True
+    """Beyond the paper: a foot that touched down early and, in the DSP that follows, cannot
+    bring its CoP back to its reference (its rear is over an edge, e.g. a step up under the
+    mid-foot) gets the ZMP planned on it kept on its supported front part, and the DSP is
+    extended so that the CoG gets over that part before the rear foot lifts (eqs. E1-E3,
+    phases/edge_hold.py); event-based modes only."""
+    hold_cop_error: Annotated[float, Range(0.005, 0.1, "m")] = 0.03
+    """CoP ahead of its reference by which the foot taking the load counts as resting on its
+    front part only [m] (eq. E1)."""
+    hold_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.02
+    """How long that must last [s]."""
+    hold_load: Annotated[float, Range(0.0, 1.0)] = 0.2
+    """Share of the robot's weight the foot must carry for the test."""
+    hold_margin: Annotated[float, Range(0.0, 0.05, "m")] = 0.02
+    """The ZMP is kept this far in front of the measured edge [m] (eq. E2)."""
+    hold_extend: Annotated[float, Range(0.0, 3.0)] = 1.0
+    """The DSP is extended by this share of its planned duration [-] (eq. E3)."""
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` unless every field is in its range."""

@@ -46,16 +46,25 @@ class FootSupportEstimator:
     """Detects partial footholds from the CoP error (eqs. S1, S2).
 
     Args:
-        events: the thresholds (``partial_cop_error``, ``partial_time``, ``partial_load``).
+        events: the thresholds (``partial_cop_error``, ``partial_time``, ``partial_load``;
+            with ``edge``: ``hold_cop_error``, ``hold_time``, ``hold_load``).
         robot: the sole's dimensions.
         weight: the robot's weight ``m g`` [N].
         dt: the control cycle [s].
+        edge: the thresholds of the DSP's edge test (``events.edge_hold``).
     """
 
-    def __init__(self, events: EventConfig, robot: RobotParams, weight: float, dt: float):
-        self.e_min = events.partial_cop_error
-        self.n_min = max(int(round(events.partial_time / dt)), 1)
-        self.f_min = events.partial_load * weight
+    def __init__(
+        self, events: EventConfig, robot: RobotParams, weight: float, dt: float,
+        *, edge: bool = False,
+    ) -> None:
+        if edge:  # the DSP's test of events.edge_hold (phases/edge_hold.py, eq. E1)
+            e_min, t_min, load = events.hold_cop_error, events.hold_time, events.hold_load
+        else:
+            e_min, t_min, load = events.partial_cop_error, events.partial_time, events.partial_load
+        self.e_min = e_min
+        self.n_min = max(int(round(t_min / dt)), 1)
+        self.f_min = load * weight
         self.back = -robot.heel_back
         self.front = robot.sole_length - robot.heel_back
         self._watch = {s: _Watch() for s in SIDES}

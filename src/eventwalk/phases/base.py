@@ -117,6 +117,8 @@ class PhaseFeedback(NamedTuple):
         com_error: the estimated whole-body CoM less the command's (x, y) [m] (``None``
             before the first cycle; the capture step's input).
         zmp_error: the measured ZMP less the commanded one (x, y) [m] (``None``: no ZMP).
+        edge: the feet taking the load in a DSP found resting on their front part only
+            (the supported part of the sole; :mod:`eventwalk.phases.edge_hold`), usually none.
     """
 
     feet_measured: dict[Side, Vec3]
@@ -125,6 +127,7 @@ class PhaseFeedback(NamedTuple):
     margins: LegMargins | None = None
     com_error: tuple[float, float] | None = None
     zmp_error: tuple[float, float] | None = None
+    edge: tuple[tuple[Side, FootSupport], ...] = ()
 
 
 NO_FEEDBACK = PhaseFeedback({}, {s: 0.0 for s in SIDES})

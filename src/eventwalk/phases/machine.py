@@ -34,6 +34,7 @@ from eventwalk.phases.base import (
 )
 from eventwalk.phases.capture_step import CaptureStep
 from eventwalk.phases.dsp import DSP
+from eventwalk.phases.edge_hold import EdgeHold
 from eventwalk.phases.glide import Glide
 from eventwalk.phases.glide_height import HeightGlide
 from eventwalk.phases.impact import Impact
@@ -84,6 +85,11 @@ class PhaseMachine:
             if ev.capture_step and cfg.impact_enabled else None
         )
         """Beyond the paper: footholds moved with the measured DCM (event-based modes)."""
+        self.edge: EdgeHold | None = (
+            EdgeHold(ev.hold_margin, ev.hold_extend)
+            if ev.edge_hold and cfg.impact_enabled else None
+        )
+        """Beyond the paper: the DSP held for a foot on its front part (event-based modes)."""
         self.ctx = PhaseContext(cfg=cfg, pattern=pattern)
         self.current: Phase = self.phases[PhaseName.DSP]
         self.pending: list[StepInfo] = []
@@ -127,6 +133,8 @@ class PhaseMachine:
         if self.partial is not None and self.partial.apply(ctx, self.current.name):
             sample = self.pattern.sample(t)
         if self.capture is not None and self.capture.apply(ctx, self.current.name):
+            sample = self.pattern.sample(t)
+        if self.edge is not None and self.edge.apply(ctx, self.current.name):
             sample = self.pattern.sample(t)
         cmd = self.current.command(ctx, sample)
         if folded:

@@ -161,6 +161,10 @@ class WalkingController:
             FootSupportEstimator(ev, p, self.stabilizer.weight, self.dt)
             if ev.partial_foothold and cfg.impact_enabled else None
         )  # beyond the paper: partial footholds (event-based modes)
+        self.edge_support = (
+            FootSupportEstimator(ev, p, self.stabilizer.weight, self.dt, edge=True)
+            if ev.edge_hold and cfg.impact_enabled else None
+        )  # beyond the paper: a foot resting on its front part in a DSP (phases/edge_hold.py)
         self._toe_off = ToeOff(p) if self.reach is None else ToeOff(p, HEEL_LIFT_ITERATIONS)
         self._knee_lo = p.software_range("l_knee")[0]
         # the state carried from one cycle to the next (assigned in ``step`` only)
@@ -207,6 +211,7 @@ class WalkingController:
         lowering = self._lower_swing(cmd, est)
         offsets = self._stabilize(s, cmd, contact, est, lowering)
         support = self._foot_support(s.t, cmd, contact, est, lowering)
+        edge = self._edge_support(s.t, cmd, contact, est)
         offsets = self._foot_heights(cmd, est, contact, offsets, lowering)
         cmd = self._lower_body(cmd)
         targets = self._leg_targets(cmd, offsets)
@@ -220,7 +225,7 @@ class WalkingController:
         self.limited_joints.update(sol.limited_joints)
         self._feedback = self._phase_feedback(
             est, lowering, support, self._leg_margins(cmd, targets), com.model_com,
-            (float(cmd.zmp[0]), float(cmd.zmp[1])),
+            (float(cmd.zmp[0]), float(cmd.zmp[1])), edge,
         )
         self.telemetry = self._telemetry(cmd, contact, est, offsets, com, sol.limited)
         return CommandRecord(sol.q, qd)
@@ -310,6 +315,32 @@ class WalkingController:
                 float(cmd.foot(side)[0]),
             )
             if found is not None:
+                out.append((side, found))
+        return tuple(out)
+
+    def _edge_support(
+        self, t: float, cmd: Command, contact: Contact, est: Estimate
+    ) -> tuple[tuple[Side, FootSupport], ...]:
+        """The foot taking the load in a walking DSP, if its CoP stays ahead of its
+        reference (its rear over an edge; :mod:`~eventwalk.phases.edge_hold`, eq. E1)."""
+        if self.edge_support is None:
+            return ()
+        seg = self.pattern.timeline.segment_at(t)
+        walking = (
+            cmd.phase == PhaseName.DSP and cmd.force_left and cmd.force_right
+            and 1 <= seg.step < self.pattern.timeline.n_steps
+        )
+        refs = self._cop_refs(t, cmd)
+        out = []
+        for i, side in enumerate(SIDES):
+            taking = walking and seg.stance == side
+            cop = est.cop_left if side is Side.LEFT else est.cop_right
+            fz = est.fz_left if side is Side.LEFT else est.fz_right
+            found = self.edge_support.update(
+                side, taking and contact.state[side], fz, cop[0], refs[i][0],
+                float(cmd.foot(side)[0]),
+            )
+            if found is not None and found.lo > -self.robot.heel_back:  # rear unsupported
                 out.append((side, found))
         return tuple(out)
 
@@ -483,6 +514,7 @@ class WalkingController:
         self, est: Estimate, lowering: SwingLowering | None,
         support: tuple[tuple[Side, FootSupport], ...] = (), leg: LegMargins | None = None,
         model_com: Vec3 | None = None, zmp_ref: tuple[float, float] | None = None,
+        edge: tuple[tuple[Side, FootSupport], ...] = (),
     ) -> PhaseFeedback:
         """Where the feet are (ground points by the kinematics from the supporting foot),
         the latest lowering of each foot, the partial footholds, the legs' margins and the
@@ -503,6 +535,7 @@ class WalkingController:
             leg,
             com_error,
             zmp_error,
+            edge,
         )
 
     def _telemetry(
