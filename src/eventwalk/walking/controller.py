@@ -211,7 +211,7 @@ class WalkingController:
         lowering = self._lower_swing(cmd, est)
         offsets = self._stabilize(s, cmd, contact, est, lowering)
         support = self._foot_support(s.t, cmd, contact, est, lowering)
-        edge = self._edge_support(s.t, cmd, contact, est)
+        edge = self._edge_support(s, cmd, contact, est)
         offsets = self._foot_heights(cmd, est, contact, offsets, lowering)
         cmd = self._lower_body(cmd)
         targets = self._leg_targets(cmd, offsets)
@@ -319,12 +319,17 @@ class WalkingController:
         return tuple(out)
 
     def _edge_support(
-        self, t: float, cmd: Command, contact: Contact, est: Estimate
+        self, s: SensorRecord, cmd: Command, contact: Contact, est: Estimate
     ) -> tuple[tuple[Side, FootSupport], ...]:
         """The foot taking the load in a walking DSP, if its CoP stays ahead of its
-        reference (its rear over an edge; :mod:`~eventwalk.phases.edge_hold`, eq. E1)."""
+        reference (its rear over an edge; :mod:`~eventwalk.phases.edge_hold`, eq. E1)
+        while its heel segment's switch is closed (a foot still coming down onto its heel
+        from its toe tip is not resting on its front part)."""
         if self.edge_support is None:
             return ()
+        t = s.t
+        heel = {LEFT: float(s.sole_left[0]), RIGHT: float(s.sole_right[0])}
+        touch = self.cfg.events.contact_touch
         seg = self.pattern.timeline.segment_at(t)
         walking = (
             cmd.phase == PhaseName.DSP and cmd.force_left and cmd.force_right
@@ -333,7 +338,7 @@ class WalkingController:
         refs = self._cop_refs(t, cmd)
         out = []
         for i, side in enumerate(SIDES):
-            taking = walking and seg.stance == side
+            taking = walking and seg.stance == side and heel[side] > touch
             cop = est.cop_left if side is Side.LEFT else est.cop_right
             fz = est.fz_left if side is Side.LEFT else est.fz_right
             found = self.edge_support.update(
