@@ -5,7 +5,10 @@ switch of :class:`~eventwalk.config.RunConfig`, on by default, named here by its
 field name. :func:`paper_config` turns them all off: the ``--paper`` flag of ``walk``,
 ``sweep`` and ``bench``.
 
-The switches (issue 9, part 2; docs/robustness.md), both experimental and off by default
+The switches (issue 9, part 2; docs/robustness.md): on by default ``events.capture_step``
+(footholds follow the measured DCM), ``events.stub_relift`` (a stubbed swing foot lifted
+over what it touched) and ``events.edge_hold`` (after an early touchdown on the front of a
+sole, the ZMP kept there and the DSP extended); experimental and off by default
 until the benchmark shows them better than the paper: ``events.glide_deadband`` (the
 glide's foothold response weighted by the descent found) and ``events.partial_foothold``
 (the ZMP kept on the part of a sole that carries load). The reproduction's own engineering
@@ -23,6 +26,7 @@ from eventwalk.config import RunConfig
 BEYOND_PAPER: tuple[str, ...] = (
     "events.capture_step",
     "events.stub_relift",
+    "events.edge_hold",
     "events.partial_foothold",
     "events.glide_deadband",
 )

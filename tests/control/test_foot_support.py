@@ -54,3 +54,17 @@ def test_small_errors_light_loads_and_interruptions_report_nothing() -> None:
     assert est.update(Side.LEFT, True, 600.0, 0.50, 0.50, 0.50) is None
     for _ in range(30):
         assert est.update(Side.LEFT, True, 600.0, 0.56, 0.50, 0.50) is None
+
+
+def test_the_edge_holds_thresholds_report_sooner_and_lighter() -> None:
+    # events.edge_hold's DSP test: e_min 3 cm, 20 ms = 20 cycles, 0.2 of 600 N = 120 N
+    est = FootSupportEstimator(EV, ROBOT, weight=600.0, dt=0.001, edge=True)
+    assert (est.e_min, est.n_min, est.f_min) == pytest.approx((0.03, 20, 120.0))
+    # foot at 0.558, reference its heel point 0.528, CoP at the edge 0.578: e = +5 cm
+    outs = [est.update(Side.RIGHT, True, 150.0, 0.578, 0.528, 0.558) for _ in range(20)]
+    assert outs[:19] == [None] * 19
+    assert outs[19] == pytest.approx(FootSupport(0.02, 0.15))
+    # 100 N is below 120 N: nothing
+    est = FootSupportEstimator(EV, ROBOT, weight=600.0, dt=0.001, edge=True)
+    assert all(est.update(Side.LEFT, True, 100.0, 0.578, 0.528, 0.558) is None
+               for _ in range(50))
