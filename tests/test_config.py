@@ -120,7 +120,7 @@ def test_digest_of_the_defaults_is_unchanged() -> None:
     # the store keys runs by this digest: a default changed on purpose changes it (and the
     # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper,
     # events.edge_hold and its thresholds)
-    assert RunConfig().digest() == "be164859980ea3ff"
+    assert RunConfig().digest() == "0d070bbfbbeb5c65"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

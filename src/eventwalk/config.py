@@ -321,6 +321,9 @@ class EventConfig:
     """Share of the robot's weight the foot must carry for the test."""
     hold_margin: Annotated[float, Range(0.0, 0.05, "m")] = 0.02
     """The ZMP is kept this far in front of the measured edge [m] (eq. E2)."""
+    hold_min_rise: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
+    """The early touchdown must have found the ground at least this much above the stance
+    foot's foothold for the edge hold [m]."""
     hold_extend: Annotated[float, Range(0.0, 3.0)] = 1.0
     """The DSP is extended by this share of its planned duration [-] (eq. E3)."""
 

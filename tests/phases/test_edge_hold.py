@@ -20,8 +20,10 @@ from eventwalk.planning.three_mass import ThreeMassParams
 DT = 0.001
 
 
-def make(paper: bool = False, mode: str = "impact+glide") -> PhaseMachine:
+def make(paper: bool = False, mode: str = "impact+glide", min_rise: float = 0.0) -> PhaseMachine:
     cfg = RunConfig(mode=mode, gait=dataclasses.replace(GaitConfig(), n_steps=4))
+    # the walk here is on flat ground: the early touchdown finds no rise unless min_rise is 0
+    cfg = cfg.replace(events=dataclasses.replace(cfg.events, hold_min_rise=min_rise))
     cfg = paper_config(cfg) if paper else cfg
     left0, right0 = np.array([0.0, 0.095, 0.0]), np.array([0.0, -0.095, 0.0])
     masses = ThreeMassParams(m_body=51.0, m_foot=4.6, foot_height=0.26)
@@ -113,3 +115,20 @@ def test_a_nominal_touchdown_or_the_other_foot_is_not_held() -> None:
 def test_normal_mode_has_no_edge_hold() -> None:
     assert make(mode="normal").edge is None and make(paper=True).edge is None
     assert make().edge is not None
+
+
+def test_an_early_touchdown_below_the_minimum_rise_is_not_held() -> None:
+    # the swing foot touches at 80 % of its SSP: the stop trajectory ends 9.2 mm above the
+    # stance foot's foothold; held with hold_min_rise 5 mm (the default), not with 1 cm
+    assert RunConfig().events.hold_min_rise == 0.005
+    for min_rise, held in ((0.005, True), (0.01, False)):
+        m = make(min_rise=min_rise)
+        dsp = segment(m, "DSP", 2)
+        t_in = round(dsp.t0 + 0.05, 3)
+        t = drive(m, 0.0, t_in - 0.5 * DT, early_step=1)
+        fs = m.pattern.footsteps
+        assert float(fs[1].pos[2]) - float(fs[0].pos[2]) == pytest.approx(0.0092, abs=5e-4)
+        t1, plan = segment(m, "DSP", 2).t1, m.pattern.plan
+        drive(m, t, t_in + 0.005, report_at=t_in, report=((fs[1].side, FootSupport(0.02, 0.15)),))
+        assert (segment(m, "DSP", 2).t1 == pytest.approx(t1 + 0.16)) is held
+        assert (m.pattern.plan is not plan) is held

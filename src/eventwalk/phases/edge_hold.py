@@ -32,6 +32,9 @@ from ``c_meas`` forward. Once per step, the machine then
   so the CoG, replanned from the state commanded last (continuity), has the time to reach
   the supported part while both feet are on the ground.
 
+Only an early touchdown that found the ground at least ``hold_min_rise`` above the stance
+foot's foothold is held (a step up; on rough tiles a rise of a few millimetres held DSPs
+that needed none: seed 0, 40 rough courses, 13 successes instead of 16 without this test).
 A late or nominal touchdown is left alone (on a drop the CoP of a foot that pitches forward
 after the glide runs ahead of its reference too, which the paper's glide handles), and so is
 a CoP behind its reference.
@@ -47,9 +50,10 @@ from eventwalk.types import PhaseName
 class EdgeHold:
     """Applies the feedback's edge reports to the pattern (module doc)."""
 
-    def __init__(self, margin: float, extend: float) -> None:
+    def __init__(self, margin: float, extend: float, min_rise: float = 0.0) -> None:
         self.margin = margin
         self.extend = extend
+        self.min_rise = min_rise
         self.step = -1
         """The DSP (step) held last: at most one hold per step."""
 
@@ -65,6 +69,10 @@ class EdgeHold:
             return False
         placed = seg.step - 1
         if not any(e.step == placed and e.kind == "early" for e in ctx.events):
+            return False
+        fs = ctx.pattern.footsteps
+        below = float(fs[placed - 1].pos[2]) if placed >= 1 else tl.base_height
+        if float(fs[placed].pos[2]) - below < self.min_rise:
             return False
         for side, support in reports:
             if side != seg.stance:

@@ -86,7 +86,7 @@ class PhaseMachine:
         )
         """Beyond the paper: footholds moved with the measured DCM (event-based modes)."""
         self.edge: EdgeHold | None = (
-            EdgeHold(ev.hold_margin, ev.hold_extend)
+            EdgeHold(ev.hold_margin, ev.hold_extend, ev.hold_min_rise)
             if ev.edge_hold and cfg.impact_enabled else None
         )
         """Beyond the paper: the DSP held for a foot on its front part (event-based modes)."""
