@@ -126,6 +126,30 @@ class EventConfig:
     capture_replan: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
     """Foothold motion after which the CoG is replanned [m]."""
 
+    edge_hold: bool = False
+    """Beyond the paper: a foot that touched down early and, in the DSP that follows, cannot
+    bring its CoP back to its reference (its rear is over an edge, e.g. a step up under the
+    mid-foot) gets the ZMP planned on it kept on its supported front part, and the DSP is
+    extended so that the CoG gets over that part before the rear foot lifts (eqs. E1-E3,
+    phases/edge_hold.py); event-based modes only. Off by default
+    (``eventwalk.paper.EXPERIMENTAL``): measured on the tree before the capture step's
+    C4/C5 triggers (step-up 25 -> 29, stairs-up 13 -> 16, split 20 -> 22 of 40 at seed 0, no
+    family lost), not yet on today's default controller."""
+    hold_cop_error: Annotated[float, Range(0.005, 0.1, "m")] = 0.03
+    """CoP ahead of its reference by which the foot taking the load counts as resting on its
+    front part only [m] (eq. E1)."""
+    hold_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.02
+    """How long that must last [s]."""
+    hold_load: Annotated[float, Range(0.0, 1.0)] = 0.2
+    """Share of the robot's weight the foot must carry for the test."""
+    hold_margin: Annotated[float, Range(0.0, 0.05, "m")] = 0.02
+    """The ZMP is kept this far in front of the measured edge [m] (eq. E2)."""
+    hold_min_rise: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
+    """The early touchdown must have found the ground at least this much above the stance
+    foot's foothold for the edge hold [m]."""
+    hold_extend: Annotated[float, Range(0.0, 3.0)] = 1.0
+    """The DSP is extended by this share of its planned duration [-] (eq. E3)."""
+
     def validate(self) -> None:
         """Raise :class:`ConfigError` unless every field is in its range."""
         validate_fields(self, "events")

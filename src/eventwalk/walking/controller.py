@@ -148,6 +148,10 @@ class WalkingController:
             FootSupportEstimator(ev, p, self.stabilizer.weight, self.dt)
             if ev.partial_foothold and cfg.impact_enabled else None
         )  # beyond the paper: partial footholds (event-based modes)
+        self.edge_support = (
+            FootSupportEstimator(ev, p, self.stabilizer.weight, self.dt, edge=True)
+            if ev.edge_hold and cfg.impact_enabled else None
+        )  # beyond the paper: a foot resting on its front part in a DSP (phases/edge_hold.py)
         self._toe_off = ToeOff(p) if self.reach is None else ToeOff(p, HEEL_LIFT_ITERATIONS)
         self._knee_lo = p.software_range("l_knee")[0]
         # the state carried from one cycle to the next (assigned in ``step`` only)
@@ -194,6 +198,7 @@ class WalkingController:
         lowering = self._lower_swing(cmd, est)
         offsets = self._stabilize(s, cmd, contact, est, lowering)
         support = self._foot_support(s.t, cmd, contact, est, lowering)
+        edge = self._edge_support(s, cmd, contact, est)
         offsets = self._foot_heights(cmd, est, contact, offsets, lowering)
         cmd = self._lower_body(cmd)
         targets = self._leg_targets(cmd, offsets)
@@ -208,7 +213,7 @@ class WalkingController:
         leg = None if self.reach is None else leg_margins(self.reach, self.robot, cmd, targets)
         self._feedback = phase_feedback(
             est, lowering, self._feedback, self.robot.ankle_height, support, leg, com.model_com,
-            (float(cmd.zmp[0]), float(cmd.zmp[1])),
+            (float(cmd.zmp[0]), float(cmd.zmp[1])), edge,
         )
         self.telemetry = telemetry(cmd, contact, est, offsets, com, sol.limited)
         return CommandRecord(sol.q, qd)
@@ -259,6 +264,37 @@ class WalkingController:
                 float(cmd.foot(side)[0]),
             )
             if found is not None:
+                out.append((side, found))
+        return tuple(out)
+
+    def _edge_support(
+        self, s: SensorRecord, cmd: Command, contact: Contact, est: Estimate
+    ) -> tuple[tuple[Side, FootSupport], ...]:
+        """The foot taking the load in a walking DSP, if its CoP stays ahead of its
+        reference (its rear over an edge; :mod:`~eventwalk.phases.edge_hold`, eq. E1)
+        while its heel segment's switch is closed (a foot still coming down onto its heel
+        from its toe tip is not resting on its front part)."""
+        if self.edge_support is None:
+            return ()
+        t = s.t
+        heel = {LEFT: float(s.sole_left[0]), RIGHT: float(s.sole_right[0])}
+        touch = self.cfg.events.contact_touch
+        seg = self.pattern.timeline.segment_at(t)
+        walking = (
+            cmd.phase == PhaseName.DSP and cmd.force_left and cmd.force_right
+            and 1 <= seg.step < self.pattern.timeline.n_steps
+        )
+        refs = cop_refs(t, cmd, self.pattern.timeline)
+        out = []
+        for i, side in enumerate(SIDES):
+            taking = walking and seg.stance == side and heel[side] > touch
+            cop = est.cop_left if side is Side.LEFT else est.cop_right
+            fz = est.fz_left if side is Side.LEFT else est.fz_right
+            found = self.edge_support.update(
+                side, taking and contact.state[side], fz, cop[0], refs[i][0],
+                float(cmd.foot(side)[0]),
+            )
+            if found is not None and found.lo > -self.robot.heel_back:  # rear unsupported
                 out.append((side, found))
         return tuple(out)
 

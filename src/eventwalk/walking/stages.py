@@ -222,7 +222,7 @@ def phase_feedback(
     est: Estimate, lowering: SwingLowering | None, previous: PhaseFeedback,
     ankle_height: float, support: tuple[tuple[Side, FootSupport], ...] = (),
     leg: LegMargins | None = None, model_com: Vec3 | None = None,
-    zmp_ref: XY | None = None,
+    zmp_ref: XY | None = None, edge: tuple[tuple[Side, FootSupport], ...] = (),
 ) -> PhaseFeedback:
     """Where the feet are (ground points by the kinematics from the supporting foot), the
     latest lowering of each foot (``previous``'s, updated), the partial footholds, the legs'
@@ -244,6 +244,7 @@ def phase_feedback(
         leg,
         com_error,
         zmp_error,
+        edge,
     )
 
 
