@@ -2,20 +2,15 @@
 
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import numpy as np
 import pytest
+from machine_fixture import make_machine
 
-from eventwalk.config import GaitConfig, RunConfig
-from eventwalk.paper import paper_config
 from eventwalk.phases.base import NO_FEEDBACK
 from eventwalk.phases.capture_step import capture_target
 from eventwalk.phases.machine import PhaseMachine
-from eventwalk.planning.footsteps import plan_straight
-from eventwalk.planning.pattern import PatternGenerator
-from eventwalk.planning.three_mass import ThreeMassParams
 from eventwalk.types import GRAVITY, Side
 
 DT = 0.001
@@ -30,15 +25,7 @@ def test_capture_target_by_hand() -> None:
 
 
 def make(mode: str = "impact+glide", paper: bool = False, **events: float) -> PhaseMachine:
-    cfg = RunConfig(mode=mode, gait=dataclasses.replace(GaitConfig(), n_steps=4))
-    cfg = cfg.replace(events=dataclasses.replace(cfg.events, **events))
-    cfg = paper_config(cfg) if paper else cfg
-    left0, right0 = np.array([0.0, 0.095, 0.0]), np.array([0.0, -0.095, 0.0])
-    masses = ThreeMassParams(m_body=51.0, m_foot=4.6, foot_height=0.26)
-    pattern = PatternGenerator(cfg.gait, cfg.collocation, masses,
-                               plan_straight(cfg.gait, left0, right0), left0=left0, right0=right0)
-    pattern.start()
-    return PhaseMachine(cfg, pattern)
+    return make_machine(mode, paper=paper, **events)
 
 
 def walk(m: PhaseMachine, step: int, com_error, zmp_error) -> list[np.ndarray]:

@@ -3,35 +3,21 @@
 
 from __future__ import annotations
 
-import dataclasses
-
-import numpy as np
 import pytest
+from machine_fixture import make_machine
 
-from eventwalk.config import GaitConfig, RunConfig
-from eventwalk.paper import paper_config
+from eventwalk.config import RunConfig
 from eventwalk.phases.base import NO_FEEDBACK
 from eventwalk.phases.machine import PhaseMachine
-from eventwalk.planning.footsteps import plan_straight
-from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.planning.support_limits import FootSupport
-from eventwalk.planning.three_mass import ThreeMassParams
 
 DT = 0.001
 
 
 def make(paper: bool = False, mode: str = "impact+glide", min_rise: float = 0.0) -> PhaseMachine:
-    cfg = RunConfig(mode=mode, gait=dataclasses.replace(GaitConfig(), n_steps=4))
     # the walk here is on flat ground: the early touchdown finds no rise unless min_rise is 0
-    cfg = cfg.replace(events=dataclasses.replace(cfg.events, hold_min_rise=min_rise,
-                                                 edge_hold=True))  # experimental: off by default
-    cfg = paper_config(cfg) if paper else cfg
-    left0, right0 = np.array([0.0, 0.095, 0.0]), np.array([0.0, -0.095, 0.0])
-    masses = ThreeMassParams(m_body=51.0, m_foot=4.6, foot_height=0.26)
-    pattern = PatternGenerator(cfg.gait, cfg.collocation, masses,
-                               plan_straight(cfg.gait, left0, right0), left0=left0, right0=right0)
-    pattern.start()
-    return PhaseMachine(cfg, pattern)
+    return make_machine(mode, paper=paper, hold_min_rise=min_rise,
+                        edge_hold=True)  # experimental: off by default
 
 
 def segment(m: PhaseMachine, kind: str, step: int):

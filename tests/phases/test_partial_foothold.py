@@ -2,35 +2,19 @@
 
 from __future__ import annotations
 
-import dataclasses
-
-import numpy as np
 import pytest
+from machine_fixture import make_machine
 
-from eventwalk.config import GaitConfig, RunConfig
-from eventwalk.paper import paper_config
 from eventwalk.phases.base import NO_FEEDBACK
 from eventwalk.phases.machine import PhaseMachine
-from eventwalk.planning.footsteps import plan_straight
-from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.planning.support_limits import FootSupport
-from eventwalk.planning.three_mass import ThreeMassParams
 
 DT = 0.001
 
 
 def make(mode: str, n_steps: int, paper: bool) -> PhaseMachine:
-    cfg = RunConfig(mode=mode, gait=dataclasses.replace(GaitConfig(), n_steps=n_steps))
-    # the switch is experimental (off by default): on here unless the paper's controller
-    cfg = paper_config(cfg) if paper else cfg.replace(
-        events=dataclasses.replace(cfg.events, partial_foothold=True)
-    )
-    left0, right0 = np.array([0.0, 0.095, 0.0]), np.array([0.0, -0.095, 0.0])
-    masses = ThreeMassParams(m_body=51.0, m_foot=4.6, foot_height=0.26)
-    pattern = PatternGenerator(cfg.gait, cfg.collocation, masses,
-                               plan_straight(cfg.gait, left0, right0), left0=left0, right0=right0)
-    pattern.start()
-    return PhaseMachine(cfg, pattern)
+    # the switch is experimental (off by default): on here (paper_config turns it off again)
+    return make_machine(mode, paper=paper, n_steps=n_steps, partial_foothold=True)
 
 
 def ssp_window(m: PhaseMachine, step: int) -> tuple[float, float]:

@@ -2,20 +2,14 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
+from machine_fixture import make_machine
 
-from eventwalk.config import GaitConfig, RunConfig
-from eventwalk.paper import paper_config
 from eventwalk.phases.base import NO_FEEDBACK
 from eventwalk.phases.machine import PhaseMachine
-from eventwalk.planning.footsteps import plan_straight
-from eventwalk.planning.pattern import PatternGenerator
 from eventwalk.planning.swing_foot import swing_trajectory
 from eventwalk.planning.swing_retarget import relift_swing
-from eventwalk.planning.three_mass import ThreeMassParams
 from eventwalk.types import PhaseName, Side
 
 DT = 0.001
@@ -34,15 +28,7 @@ def test_relift_swing_by_hand() -> None:
 
 
 def make(paper: bool = False, **events: float) -> PhaseMachine:
-    cfg = RunConfig(mode="impact+glide", gait=dataclasses.replace(GaitConfig(), n_steps=4))
-    cfg = cfg.replace(events=dataclasses.replace(cfg.events, **events))
-    cfg = paper_config(cfg) if paper else cfg
-    left0, right0 = np.array([0.0, 0.095, 0.0]), np.array([0.0, -0.095, 0.0])
-    masses = ThreeMassParams(m_body=51.0, m_foot=4.6, foot_height=0.26)
-    pattern = PatternGenerator(cfg.gait, cfg.collocation, masses,
-                               plan_straight(cfg.gait, left0, right0), left0=left0, right0=right0)
-    pattern.start()
-    return PhaseMachine(cfg, pattern)
+    return make_machine("impact+glide", paper=paper, **events)
 
 
 def touch_at(m: PhaseMachine, step: int, share: float, hold: float = 0.01) -> list[PhaseName]:
