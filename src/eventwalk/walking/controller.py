@@ -251,21 +251,11 @@ class WalkingController:
         """Partial footholds of the standing feet (:class:`FootSupportEstimator`)."""
         if self.foot_support is None:
             return ()
-        refs = cop_refs(t, cmd, self.pattern.timeline)
-        out = []
-        for i, side in enumerate(SIDES):
-            # the stance foot of an SSP (the DSP's, impact's and glide's CoPs are in
-            # transition: a lag there is no edge)
-            standing = cmd.phase == PhaseName.SSP and cmd.swing is side.other
-            cop = est.cop_left if side is Side.LEFT else est.cop_right
-            fz = est.fz_left if side is Side.LEFT else est.fz_right
-            found = self.foot_support.update(
-                side, standing and contact.state[side], fz, cop[0], refs[i][0],
-                float(cmd.foot(side)[0]),
-            )
-            if found is not None:
-                out.append((side, found))
-        return tuple(out)
+        # the stance foot of an SSP (the DSP's, impact's and glide's CoPs are in
+        # transition: a lag there is no edge)
+        watched = {side: cmd.phase == PhaseName.SSP and cmd.swing is side.other
+                   for side in SIDES}
+        return self._watch_soles(self.foot_support, t, cmd, contact, est, watched)
 
     def _edge_support(
         self, s: SensorRecord, cmd: Command, contact: Contact, est: Estimate
@@ -276,25 +266,35 @@ class WalkingController:
         from its toe tip is not resting on its front part)."""
         if self.edge_support is None:
             return ()
-        t = s.t
         heel = {LEFT: float(s.sole_left[0]), RIGHT: float(s.sole_right[0])}
         touch = self.cfg.events.contact_touch
-        seg = self.pattern.timeline.segment_at(t)
+        seg = self.pattern.timeline.segment_at(s.t)
         walking = (
             cmd.phase == PhaseName.DSP and cmd.force_left and cmd.force_right
             and 1 <= seg.step < self.pattern.timeline.n_steps
         )
+        watched = {side: walking and seg.stance == side and heel[side] > touch
+                   for side in SIDES}
+        found = self._watch_soles(self.edge_support, s.t, cmd, contact, est, watched)
+        back = -self.robot.heel_back
+        return tuple((side, f) for side, f in found if f.lo > back)  # rear unsupported
+
+    def _watch_soles(
+        self, watcher: FootSupportEstimator, t: float, cmd: Command, contact: Contact,
+        est: Estimate, watched: dict[Side, bool],
+    ) -> tuple[tuple[Side, FootSupport], ...]:
+        """Feed each foot's CoP and its reference to ``watcher`` (watched while in contact
+        and ``watched[side]``); the feet it reports."""
         refs = cop_refs(t, cmd, self.pattern.timeline)
         out = []
         for i, side in enumerate(SIDES):
-            taking = walking and seg.stance == side and heel[side] > touch
             cop = est.cop_left if side is Side.LEFT else est.cop_right
             fz = est.fz_left if side is Side.LEFT else est.fz_right
-            found = self.edge_support.update(
-                side, taking and contact.state[side], fz, cop[0], refs[i][0],
+            found = watcher.update(
+                side, watched[side] and contact.state[side], fz, cop[0], refs[i][0],
                 float(cmd.foot(side)[0]),
             )
-            if found is not None and found.lo > -self.robot.heel_back:  # rear unsupported
+            if found is not None:
                 out.append((side, found))
         return tuple(out)
 
