@@ -9,6 +9,10 @@ import numpy as np
 import pytest
 
 from eventwalk.control.kinematics import (
+    as_f64,
+    as_floats,
+    as_rows9,
+    as_vec3,
     matrix_to_quat,
     matrix_to_rpy,
     matrix_to_ypr,
@@ -83,3 +87,23 @@ def test_quaternion_of_a_known_rotation() -> None:
     assert pitch == pytest.approx(a)
     with pytest.raises(ValueError):
         quat_to_matrix(np.zeros(4))
+
+
+def test_conversions_to_float_tuples() -> None:
+    r = rot_y(0.3)
+    rows = as_rows9(r)
+    assert type(rows) is tuple and len(rows) == 9 and all(type(v) is float for v in rows)
+    assert rows == tuple(r.reshape(9).tolist())
+    assert as_rows9(rows) is rows  # a 9-tuple passes through
+    assert as_vec3([1, 2, 3]) == (1.0, 2.0, 3.0) and type(as_vec3([1, 2, 3])[0]) is float
+    p = (0.1, 0.2, 0.3)
+    assert as_vec3(p) is p
+    assert as_vec3(np.array(p, dtype=np.float32)) == tuple(np.float32(p).tolist())
+    a = np.arange(3.0)
+    assert as_f64(a) is a  # a float64 array passes through
+    assert as_f64([1, 2]).dtype == np.float64
+    assert as_floats(np.array([1, 2])) == [1.0, 2.0]
+    with pytest.raises(ValueError):
+        as_vec3([1.0, 2.0])
+    with pytest.raises(ValueError):
+        as_rows9(np.eye(2))

@@ -37,7 +37,16 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from eventwalk.control.ik import _feet, _geom, _q_array
-from eventwalk.control.kinematics import Rows9, jit, quat_to_rows
+from eventwalk.control.kinematics import (
+    Rows9,
+    Vec3,
+    as_f64,
+    as_floats,
+    as_rows9,
+    as_vec3,
+    jit,
+    quat_to_rows,
+)
 from eventwalk.records import SensorRecord, Wrench
 from eventwalk.robot.params import N_JOINTS, RobotParams
 from eventwalk.types import GRAVITY, LEFT, RIGHT, SIDES, FloatArray, Side
@@ -60,9 +69,7 @@ MIN_FOOT_FORCE = 10.0
 """A foot with less normal force [N] has no CoP and adds nothing to the ZMP."""
 
 _NAN2 = (math.nan, math.nan)
-_F64 = np.dtype(np.float64)
 
-Vec3 = tuple[float, float, float]
 XY = tuple[float, float]
 
 
@@ -74,36 +81,6 @@ class WorldWrench(NamedTuple):
     fz: float
     tx: float
     ty: float
-
-
-def _floats(a: ArrayLike) -> list[float]:
-    """``a`` as a list of Python floats (no copy through ``asarray`` for a float64 array)."""
-    if type(a) is np.ndarray and a.dtype is _F64:
-        out: list[float] = a.tolist()
-        return out
-    return list(np.asarray(a, dtype=float).tolist())
-
-
-def _array(a: ArrayLike) -> FloatArray:
-    """``a`` as a float64 array (a float64 array passes through)."""
-    if type(a) is np.ndarray and a.dtype is _F64:
-        return a
-    return np.asarray(a, dtype=float)
-
-
-def _rows(rot: ArrayLike) -> Rows9:
-    """A rotation as a row-major 9-tuple (a 9-tuple passes through)."""
-    if type(rot) is tuple and len(rot) == 9:
-        return rot
-    r = np.asarray(rot, dtype=float).reshape(9).tolist()
-    return (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8])
-
-
-def _vec3(p: ArrayLike) -> Vec3:
-    if type(p) is tuple and len(p) == 3:
-        return p
-    x, y, z = _floats(p)
-    return (x, y, z)
 
 
 @jit
@@ -122,7 +99,7 @@ def _world_wrench(r: Rows9, f: FloatArray, t: FloatArray) -> WorldWrench:
 
 def world_wrench(rot: ArrayLike, wrench: Wrench) -> WorldWrench:
     """The sensor-frame reading rotated into the world (``rot``: the sensor frame's)."""
-    return _world_wrench(_rows(rot), _array(wrench.force), _array(wrench.torque))
+    return _world_wrench(as_rows9(rot), as_f64(wrench.force), as_f64(wrench.torque))
 
 
 @jit
@@ -168,7 +145,7 @@ def foot_cop(
     w = world_wrench(rot, wrench)
     if w.fz < min_force:
         return _NAN2, w.fz
-    return _cop(_vec3(p_sensor), w, float(ground_z)), w.fz
+    return _cop(as_vec3(p_sensor), w, float(ground_z)), w.fz
 
 
 @jit
@@ -202,8 +179,8 @@ def zmp_from_wrenches(
     ``fz_total < min_force``.
     """
     zmp, _, _, fz = _zmp(
-        _vec3(p_sensor_l), world_wrench(rot_l, wrench_l),
-        _vec3(p_sensor_r), world_wrench(rot_r, wrench_r), float(ground_z), float(min_force),
+        as_vec3(p_sensor_l), world_wrench(rot_l, wrench_l),
+        as_vec3(p_sensor_r), world_wrench(rot_r, wrench_r), float(ground_z), float(min_force),
     )
     return zmp, fz
 
@@ -347,20 +324,21 @@ class StateEstimator:
             ground_z: the plane of the ZMP; default the stance anchors' mean height less
                 ``ankle_height`` (the sole bottom of a flat stance foot).
         """
-        qw, qx, qy, qz = _floats(sensors.imu_quat)
+        qw, qx, qy, qz = as_floats(sensors.imu_quat)
         n = math.sqrt(qw * qw + qx * qx + qy * qy + qz * qz)
         if not n > 1e-9:
             raise ValueError(f"invalid IMU quaternion {sensors.imu_quat!r}")
         quat = (qw / n, qx / n, qy / n, qz / n)
         q = _q_array(sensors.q)
         if stance == LEFT:
-            code, anchor_l = 0, _vec3(stance_anchor[LEFT])
+            code, anchor_l = 0, as_vec3(stance_anchor[LEFT])
             anchor_r = anchor_l
         elif stance == RIGHT:
-            code, anchor_r = 1, _vec3(stance_anchor[RIGHT])
+            code, anchor_r = 1, as_vec3(stance_anchor[RIGHT])
             anchor_l = anchor_r
         elif stance == "both":
-            code, anchor_l, anchor_r = 2, _vec3(stance_anchor[LEFT]), _vec3(stance_anchor[RIGHT])
+            anchor_l, anchor_r = as_vec3(stance_anchor[LEFT]), as_vec3(stance_anchor[RIGHT])
+            code = 2
         else:
             raise ValueError(f"stance must be 'l', 'r' or 'both', got {stance!r}")
         rot, base, z, ankle_l, rl, ft_l, ankle_r, rr, ft_r = _anchored(
@@ -371,8 +349,8 @@ class StateEstimator:
         b = self._below
         ftl, ftr = sensors.ft_left, sensors.ft_right
         fz_l, fz_r, zmp, cop_l, cop_r, fz = _measure(
-            rl, _array(ftl.force), _array(ftl.torque), ft_l,
-            rr, _array(ftr.force), _array(ftr.torque), ft_r,
+            rl, as_f64(ftl.force), as_f64(ftl.torque), ft_l,
+            rr, as_f64(ftr.force), as_f64(ftr.torque), ft_r,
             self._xipos, b.rows, b.masses, b.mass, b.weight if self.compensate else None,
             gz, self.min_force,
         )  # fmt: skip

@@ -39,13 +39,11 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from eventwalk.control.kinematics import jit
+from eventwalk.control.kinematics import Rows9 as Mat
+from eventwalk.control.kinematics import Vec3 as Vec
+from eventwalk.control.kinematics import as_rows9, as_vec3, jit
 from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, N_JOINTS, RobotParams
 from eventwalk.types import FloatArray
-
-Mat = tuple[float, float, float, float, float, float, float, float, float]
-"""A rotation matrix as 9 floats, row-major."""
-Vec = tuple[float, float, float]
 
 __all__ = [
     "IKResult",
@@ -139,22 +137,6 @@ def _geom(params: RobotParams) -> _Geom:
 def default_q(params: RobotParams) -> FloatArray:
     """The default joint vector: legs and pelvis 0, relaxed arms, head 0 (clipped)."""
     return _geom(params).default_q.copy()
-
-
-def _mat(rot: ArrayLike) -> Mat:
-    """A rotation as a row-major 9-tuple of floats (a 9-tuple passes through)."""
-    if type(rot) is tuple and len(rot) == 9:
-        return rot
-    a, b, c, d, e, f, g, h, i = np.asarray(rot, dtype=float).reshape(9).tolist()
-    return (a, b, c, d, e, f, g, h, i)
-
-
-def _vec(p: ArrayLike) -> Vec:
-    """A point as a 3-tuple of floats (a 3-tuple passes through)."""
-    if type(p) is tuple and len(p) == 3:
-        return p
-    x, y, z = np.asarray(p, dtype=float).tolist()
-    return (x, y, z)
 
 
 def _q_array(q: ArrayLike) -> FloatArray:
@@ -367,8 +349,8 @@ def solve(
     q[_ITL] = toe_left
     q[_ITR] = toe_right
     legs, reachable = _solve_legs(
-        g.consts, g.lo, g.hi, q, _vec(body_pos), _mat(body_rot), _vec(left_foot_pos),
-        _mat(left_foot_rot), _vec(right_foot_pos), _mat(right_foot_rot),
+        g.consts, g.lo, g.hi, q, as_vec3(body_pos), as_rows9(body_rot), as_vec3(left_foot_pos),
+        as_rows9(left_foot_rot), as_vec3(right_foot_pos), as_rows9(right_foot_rot),
     )  # fmt: skip
     clipped |= legs
     if not clipped:
@@ -430,7 +412,7 @@ def forward_feet(
 
     ``q`` is the 24-joint vector; ``body_pos``/``body_rot`` the ``upper_body`` pose.
     """
-    al, fl, ar, fr = _feet(_geom(params).consts, _q_array(q), _vec(body_pos), _mat(body_rot))
+    al, fl, ar, fr = _feet(_geom(params).consts, _q_array(q), as_vec3(body_pos), as_rows9(body_rot))
     return FeetPose(al, fl, ar, fr)
 
 
@@ -454,7 +436,7 @@ def leg_frames(
 ) -> tuple[FloatArray, LegFrames, LegFrames]:
     """Pelvis rotation and both legs' frames ``(R_pelvis, left, right)`` in the world."""
     rp, hip_l, chain_l, hip_r, chain_r = _frames(
-        _geom(params).consts, _q_array(q), _vec(body_pos), _mat(body_rot)
+        _geom(params).consts, _q_array(q), as_vec3(body_pos), as_rows9(body_rot)
     )
     out = []
     for hip, (rt, knee, rs, ankle, rf) in ((hip_l, chain_l), (hip_r, chain_r)):

@@ -9,6 +9,11 @@ Everything here is scalar ``math`` work plus one array construction, which is se
 times faster than NumPy's vectorised routines on 3x3 data; the row-major cores
 (:func:`rpy_to_rows`, :func:`quat_to_rows`) are compiled by numba, so the compiled kernels of
 :mod:`eventwalk.control.estimation` call them too.
+
+Inside the cycle points are 3-tuples (:data:`Vec3`) and rotations row-major 9-tuples
+(:data:`Rows9`); :func:`as_vec3`, :func:`as_rows9`, :func:`as_floats` and :func:`as_f64`
+convert the arguments of the control modules' functions once (tuples and float64 arrays pass
+through).
 """
 
 from __future__ import annotations
@@ -23,12 +28,22 @@ from eventwalk.types import FloatArray
 
 Rows9 = tuple[float, float, float, float, float, float, float, float, float]
 """A 3x3 matrix as 9 floats, row-major."""
+Vec3 = tuple[float, float, float]
+"""A point or vector as 3 floats."""
+
+_F64 = np.dtype(np.float64)
 
 jit = numba.njit(cache=True)
 """The control loop's compiled scalar kernels: nopython mode, IEEE arithmetic as in Python
 (no fast-math), compiled once and cached on disk (a fresh process loads the machine code)."""
 
 __all__ = [
+    "Rows9",
+    "Vec3",
+    "as_f64",
+    "as_floats",
+    "as_rows9",
+    "as_vec3",
     "matrix_to_quat",
     "matrix_to_rpy",
     "matrix_to_ypr",
@@ -41,6 +56,37 @@ __all__ = [
     "rpy_to_matrix",
     "rpy_to_rows",
 ]
+
+
+def as_floats(a: ArrayLike) -> list[float]:
+    """``a`` as a list of Python floats (no copy through ``asarray`` for a float64 array)."""
+    if type(a) is np.ndarray and a.dtype is _F64:
+        out: list[float] = a.tolist()
+        return out
+    return list(np.asarray(a, dtype=float).tolist())
+
+
+def as_f64(a: ArrayLike) -> FloatArray:
+    """``a`` as a float64 array (a float64 array passes through)."""
+    if type(a) is np.ndarray and a.dtype is _F64:
+        return a
+    return np.asarray(a, dtype=float)
+
+
+def as_rows9(rot: ArrayLike) -> Rows9:
+    """A rotation as a row-major 9-tuple of floats (a 9-tuple passes through)."""
+    if type(rot) is tuple and len(rot) == 9:
+        return rot
+    r = np.asarray(rot, dtype=float).reshape(9).tolist()
+    return (r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8])
+
+
+def as_vec3(p: ArrayLike) -> Vec3:
+    """A point as a 3-tuple of floats (a 3-tuple passes through)."""
+    if type(p) is tuple and len(p) == 3:
+        return p
+    x, y, z = as_floats(p)
+    return (x, y, z)
 
 
 def rot_x(a: float) -> FloatArray:
