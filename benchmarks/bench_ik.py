@@ -12,7 +12,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from eventwalk.control import ik
+from eventwalk.control import ik, leg_fk
 from eventwalk.control.estimation import StateEstimator
 from eventwalk.control.kinematics import matrix_to_quat, rot_y, rpy_to_matrix
 from eventwalk.records import SensorRecord, Wrench
@@ -52,7 +52,7 @@ def main() -> None:
 
     rows = [
         ("ik.solve (both legs)", lambda: ik.solve(p, body_pos, body_rot, lf, lr, rf, rr)),
-        ("ik.forward_feet", lambda: ik.forward_feet(p, q, body_pos, body_rot)),
+        ("leg_fk.forward_feet", lambda: leg_fk.forward_feet(p, q, body_pos, body_rot)),
         ("StateEstimator.update", lambda: est.update(rec, "both", anchors)),
         ("StateEstimator.com (MuJoCo)", lambda: est.com(q, body_pos, rec.imu_quat)),
     ]

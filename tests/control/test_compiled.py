@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from eventwalk.config import ControlConfig
-from eventwalk.control import ik
+from eventwalk.control import ik, leg_fk
 from eventwalk.control.estimation import StateEstimator
 from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
 from eventwalk.control.stabilizer import FootTask, Inclination, Stabilizer
@@ -35,7 +35,7 @@ def outputs() -> list[Any]:
         feet = [np.array([rng.normal(scale=0.1), s * hs, 0.1]) for s in (1.0, -1.0)]
         res = ik.solve(p, body, rot, feet[0], np.eye(3), feet[1], rpy_to_matrix(0.0, 0.2, 0.0))
         out.append([res.q.tolist(), res.limited_joints, res.reachable])
-        out.append(ik.forward_feet(p, res.q, body, rot))
+        out.append(leg_fk.forward_feet(p, res.q, body, rot))
         w = [Wrench(rng.normal(size=3) + [0, 0, 300], rng.normal(size=3)) for _ in range(2)]
         rec = SensorRecord(0.0, res.q, np.zeros(24), matrix_to_quat(rot), np.zeros(3),
                            np.zeros(3), w[0], w[1], np.zeros(2), np.zeros(2))  # fmt: skip

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from numpy.typing import ArrayLike
 
-from eventwalk.control import ik
+from eventwalk.control import leg_fk, leg_geometry
 from eventwalk.control.estimation import (
     StateEstimator,
     WorldWrench,
@@ -32,8 +32,8 @@ I3 = np.eye(3)
 def forward_feet(
     q: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`ik.forward_feet` as arrays ``(p_left, R_left, p_right, R_right)``."""
-    pl, rl, pr, rr = ik.forward_feet(P, q, body_pos, body_rot)
+    """:func:`leg_fk.forward_feet` as arrays ``(p_left, R_left, p_right, R_right)``."""
+    pl, rl, pr, rr = leg_fk.forward_feet(P, q, body_pos, body_rot)
     return np.array(pl), np.reshape(rl, (3, 3)), np.array(pr), np.reshape(rr, (3, 3))
 
 
@@ -137,7 +137,7 @@ def record(q: np.ndarray, rot: np.ndarray, wl: Wrench, wr: Wrench) -> SensorReco
 
 
 def walking_q() -> np.ndarray:
-    q = ik.default_q(P)
+    q = leg_geometry.default_q(P)
     vals = {"l_hip_pitch": -0.5, "l_knee": 0.8, "l_ankle_pitch": -0.25, "l_hip_roll": 0.05,
             "r_hip_pitch": -0.1, "r_knee": 0.4, "r_ankle_pitch": -0.3, "r_hip_yaw": -0.05,
             "pelvis_yaw": 0.05, "pelvis_roll": -0.03}  # fmt: skip

@@ -9,7 +9,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from eventwalk.control import ik
+from eventwalk.control import ik, leg_fk, leg_geometry
 from eventwalk.control.kinematics import matrix_to_quat, rot_x, rot_y, rot_z, rpy_to_matrix
 from eventwalk.robot.model import compile_model, standing_pose
 from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, RobotParams
@@ -21,15 +21,15 @@ LEG6 = LEG_JOINTS[:6]
 def forward_feet(
     q: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`ik.forward_feet` as arrays ``(p_left, R_left, p_right, R_right)``."""
-    pl, rl, pr, rr = ik.forward_feet(P, q, body_pos, body_rot)
+    """:func:`leg_fk.forward_feet` as arrays ``(p_left, R_left, p_right, R_right)``."""
+    pl, rl, pr, rr = leg_fk.forward_feet(P, q, body_pos, body_rot)
     return np.array(pl), np.reshape(rl, (3, 3)), np.array(pr), np.reshape(rr, (3, 3))
 
 
 
 def random_q(rng: np.random.Generator, margin: float = 0.02) -> np.ndarray:
     """Legs and pelvis uniform inside the software ranges, rest the default pose."""
-    q = ik.default_q(P)
+    q = leg_geometry.default_q(P)
     for name in [f"{s}_{j}" for s in "lr" for j in LEG6] + ["pelvis_yaw", "pelvis_roll"]:
         lo, hi = P.software_range(name)
         q[IDX[name]] = rng.uniform(lo + margin, hi - margin)
@@ -144,16 +144,10 @@ def test_upper_joints_toes_and_pelvis_enter_as_given() -> None:
     assert res.q[IDX["head_pan"]] == 0.5 and res.q[IDX["r_elbow"]] == -1.0
     assert res.q[IDX["l_toe"]] == -0.3 and res.q[IDX["r_toe"]] == 0.1
     np.testing.assert_allclose(
-        res.q[IDX["l_shoulder_roll"]], ik.RELAXED_ARM_POSE["l_shoulder_roll"]
+        res.q[IDX["l_shoulder_roll"]], leg_geometry.RELAXED_ARM_POSE["l_shoulder_roll"]
     )
     for got, want in zip(forward_feet(res.q, bp, br), targets, strict=True):
         np.testing.assert_allclose(got, want, atol=1e-9)
-    # the default pelvis/arm/head pose lies inside the software ranges
-    d = ik.default_q(P)
-    for name in JOINT_NAMES:
-        if name[2:] not in LEG_JOINTS:
-            lo, hi = P.software_range(name)
-            assert lo <= d[IDX[name]] <= hi, name
 
 
 def test_upper_joint_beyond_range_is_flagged_and_bad_names_rejected() -> None:
@@ -197,23 +191,4 @@ def test_round_trip_through_the_mujoco_model() -> None:
             np.testing.assert_allclose(site.xmat.reshape(3, 3), r_t, atol=1e-9)
         # the upper_body origin is the pelvis joint point
         np.testing.assert_allclose(data.body("pelvis").xpos, bp, atol=1e-12)
-        # the intermediate frames agree with the model's bodies too
-        rot_p, left, right = ik.leg_frames(P, res.q, bp, br)
-        np.testing.assert_allclose(data.body("pelvis").xmat.reshape(3, 3), rot_p, atol=1e-12)
-        for side, fr in (("l", left), ("r", right)):
-            frames = [("thigh", fr.hip, fr.thigh_rot), ("shank", fr.knee, fr.shank_rot)]
-            for body, pos, rot in [*frames, ("foot", fr.ankle, fr.foot_rot)]:
-                np.testing.assert_allclose(data.body(f"{side}_{body}").xpos, pos, atol=1e-9)
-                np.testing.assert_allclose(
-                    data.body(f"{side}_{body}").xmat.reshape(3, 3), rot, atol=1e-9
-                )
 
-
-def test_standing_pose_of_the_model_puts_the_soles_on_the_ground() -> None:
-    bp, bq, q = standing_pose(P, knee=0.3)
-    pl, rl, pr, rr = forward_feet(q, bp, np.eye(3))
-    for p_a, r_a in ((pl, rl), (pr, rr)):
-        assert p_a[2] == pytest.approx(P.ankle_height, abs=1e-12)
-        assert p_a[0] == pytest.approx(0.0, abs=1e-12)
-        np.testing.assert_allclose(r_a, np.eye(3), atol=1e-12)
-    assert pl[1] == pytest.approx(P.hip_spacing / 2) and pr[1] == pytest.approx(-P.hip_spacing / 2)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from eventwalk.control import ik
+from eventwalk.control import ik, leg_fk
 from eventwalk.control.toe_off import ToeOff
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
 from eventwalk.types import LEFT, RIGHT, Side
@@ -47,7 +47,7 @@ def test_a_trailing_foot_pitches_about_its_toe_and_keeps_the_ankle_in_range(side
     other = IDX[f"{side.other}_hip_yaw"]
     np.testing.assert_allclose(out.q[other : other + 6], res.q[other : other + 6], atol=1e-12)
     # the foot turned about its toe joint's axis: that point is where the plan has it
-    pl, rl, pr, rr = ik.forward_feet(P, out.q, BODY, I9)
+    pl, rl, pr, rr = leg_fk.forward_feet(P, out.q, BODY, I9)
     ankle_pos, rot = (pl, rl) if side is LEFT else (pr, rr)
     planned = left if side is LEFT else right
     toe_point = np.array([P.sole_length - P.heel_back - P.toe_length, 0.0, -P.ankle_height])

@@ -3,7 +3,7 @@
 Pure functions for the measured ZMP / centres of pressure, and :class:`StateEstimator`, which
 turns encoders, IMU and foot F/T sensors into the world poses of the base and the feet, the
 measured ZMP and normal forces, the whole-body centre of mass and the upper-body
-inclination. It never reads the simulator: the kinematics is :func:`eventwalk.control.ik.
+inclination. It never reads the simulator: the kinematics is :func:`eventwalk.control.leg_fk.
 forward_feet` (closed form) and the CoM comes from the controller's *own* copy of the MuJoCo
 model (``compile_model(params)``, ``mj_kinematics`` on a private ``MjData``, about 3 us).
 The scalar maths of a cycle (the anchored kinematics, the wrenches, CoPs and ZMP) is
@@ -36,7 +36,6 @@ import mujoco
 import numpy as np
 from numpy.typing import ArrayLike
 
-from eventwalk.control.ik import _feet, _geom, _q_array
 from eventwalk.control.kinematics import (
     Rows9,
     Vec3,
@@ -47,6 +46,8 @@ from eventwalk.control.kinematics import (
     jit,
     quat_to_rows,
 )
+from eventwalk.control.leg_fk import _feet
+from eventwalk.control.leg_geometry import _geom, _q_array
 from eventwalk.records import SensorRecord, Wrench
 from eventwalk.robot.params import N_JOINTS, RobotParams
 from eventwalk.types import GRAVITY, LEFT, RIGHT, SIDES, FloatArray, Side

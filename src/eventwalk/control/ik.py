@@ -1,37 +1,22 @@
-"""Closed-form inverse (and forward) kinematics of the legs at 1 kHz.
+"""Closed-form inverse kinematics of the legs at 1 kHz.
 
-Conventions are those of :mod:`eventwalk.robot.params`: the root body ``upper_body`` has its
-origin at the pelvis joint point; the ``pelvis`` body turns about that point by
-``pelvis_yaw`` (z) then ``pelvis_roll`` (x); the hip joints ``hip_yaw`` (z), ``hip_roll`` (x),
-``hip_pitch`` (y) intersect at ``(0, +-hip_spacing/2, -pelvis_to_hip)`` in the pelvis frame;
-``knee`` (y) is ``thigh_length`` below the hip, the ankle joints ``ankle_pitch`` (y),
-``ankle_roll`` (x) intersect ``shank_length`` below the knee. So the foot (sole) orientation is
-
-    R_foot = R_body Rz(pelvis_yaw) Rx(pelvis_roll) Rz(hip_yaw) Rx(hip_roll) Ry(hip_pitch)
-             Ry(knee) Ry(ankle_pitch) Rx(ankle_roll)
-
-and the ankle point is ``hip - thigh_length * R_thigh[:, 2] - shank_length * R_shank[:, 2]``.
-The toe joint moves only the toe segment: it does not change the ankle pose and is passed
-through.
-
-Positions are 3-tuples and rotations row-major 9-tuples inside (arrays are accepted and
-converted once); :func:`forward_feet` returns tuples.
+The conventions (the chain of joints from the ``upper_body`` to the sole) are those of the
+forward kinematics, :mod:`~eventwalk.control.leg_fk`. Positions are 3-tuples and rotations
+row-major 9-tuples inside (arrays are accepted and converted once).
 
 The leg IK is Kajita's closed form ("Introduction to Humanoid Robotics", sec. 2.5) with the
 pelvis joints' rotation in the hip frame. The knee takes the positive (flexed) branch, hip
 yaw comes from ``atan2`` and stays near 0 for straight walking, so the solution is
 continuous.
 
-The kinematics proper (pelvis, one leg's IK, one leg's chain of frames, the range clip) is
-scalar ``math`` on float tuples, compiled once by numba
-(:data:`~eventwalk.control.kinematics.jit`: a fresh process loads the cached machine code);
-:func:`solve`, :func:`forward_feet` and :func:`leg_frames` make one compiled call each.
-``benchmarks/bench_ik.py`` times them.
+The kinematics proper (one leg's IK, the range clip) is scalar ``math`` on float tuples,
+compiled once by numba (:data:`~eventwalk.control.kinematics.jit`: a fresh process loads the
+cached machine code); :func:`solve` makes one compiled call. ``benchmarks/bench_ik.py``
+times it.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from math import acos, atan2, cos, sin, sqrt
 from typing import NamedTuple
@@ -42,38 +27,31 @@ from numpy.typing import ArrayLike
 from eventwalk.control.kinematics import Rows9 as Mat
 from eventwalk.control.kinematics import Vec3 as Vec
 from eventwalk.control.kinematics import as_rows9, as_vec3, jit
-from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, N_JOINTS, RobotParams
+from eventwalk.control.leg_fk import _pelvis
+from eventwalk.control.leg_geometry import (
+    _COS_KNEE_HI,
+    _COS_KNEE_LO,
+    _IL,
+    _IR,
+    _KNEE_HI,
+    _KNEE_LO,
+    _L1,
+    _L2,
+    _LEG_IDX,
+    _NAME_IDX,
+    _UPPER_IDX,
+    _clip,
+    _Geom,
+    _geom,
+)
+from eventwalk.robot.params import JOINT_NAMES, N_JOINTS, RobotParams
 from eventwalk.types import FloatArray
 
-__all__ = [
-    "IKResult",
-    "LegFrames",
-    "RELAXED_ARM_POSE",
-    "default_q",
-    "forward_feet",
-    "leg_frames",
-    "solve",
-]
+__all__ = ["IKResult", "solve"]
 
-RELAXED_ARM_POSE: dict[str, float] = {
-    "r_shoulder_pitch": 0.0,
-    "r_shoulder_roll": -0.12,
-    "r_elbow": -0.35,
-    "l_shoulder_pitch": 0.0,
-    "l_shoulder_roll": 0.12,
-    "l_elbow": -0.35,
-}
-"""Arms hanging slightly out and bent (inside the software ranges) [rad]."""
-
-_IL, _IR = JOINT_NAMES.index("l_hip_yaw"), JOINT_NAMES.index("r_hip_yaw")
 _ITL, _ITR = JOINT_NAMES.index("l_toe"), JOINT_NAMES.index("r_toe")
 _LEG_JOINT_IDX = np.array([*range(_IL, _IL + 7), *range(_IR, _IR + 7)])
 """Both legs' joints (hip yaw .. toe), for the range test."""
-_LEG_IDX = frozenset(JOINT_NAMES.index(f"{s}_{j}") for s in "lr" for j in LEG_JOINTS)
-_UPPER_IDX = np.array([i for i in range(N_JOINTS) if i not in _LEG_IDX])
-_NAME_IDX = {n: i for i, n in enumerate(JOINT_NAMES)}
-# the entries of ``_Geom.consts``
-_L1, _L2, _HALF_SPACING, _PELVIS_TO_HIP, _KNEE_LO, _KNEE_HI, _COS_KNEE_LO, _COS_KNEE_HI = range(8)
 
 
 class IKResult(NamedTuple):
@@ -95,125 +73,7 @@ class IKResult(NamedTuple):
     reachable: bool
 
 
-class _Geom:
-    """Per-``RobotParams`` constants of the IK, built once and cached."""
-
-    __slots__ = ("params", "consts", "lo", "hi", "default_q")
-
-    def __init__(self, params: RobotParams) -> None:
-        self.params = params
-        rng = [params.software_range(n) for n in JOINT_NAMES]
-        self.lo = np.array([r[0] for r in rng])
-        self.hi = np.array([r[1] for r in rng])
-        klo, khi = params.software_range("l_knee")
-        if khi <= 0.0 or khi > math.pi:
-            raise ValueError(f"knee software range {klo, khi} leaves no flexed leg")
-        knee_lo = max(klo, 0.0)
-        self.consts = np.array([
-            params.thigh_length, params.shank_length, 0.5 * params.hip_spacing,
-            params.pelvis_to_hip, knee_lo, khi, math.cos(knee_lo), math.cos(khi),
-        ])  # fmt: skip
-        """The legs' lengths and the knee's range (indices ``_L1`` .. ``_COS_KNEE_HI``)."""
-        q = np.zeros(N_JOINTS)
-        for name, v in RELAXED_ARM_POSE.items():
-            q[_NAME_IDX[name]] = v
-        _clip(q, _UPPER_IDX, self.lo, self.hi)  # 0 may lie outside a software range
-        self.default_q = q
-
-
-_CACHE: dict[int, _Geom] = {}
-
-
-def _geom(params: RobotParams) -> _Geom:
-    g = _CACHE.get(id(params))
-    if g is None or g.params is not params:
-        if len(_CACHE) > 64:
-            _CACHE.clear()
-        g = _Geom(params)
-        _CACHE[id(params)] = g
-    return g
-
-
-def default_q(params: RobotParams) -> FloatArray:
-    """The default joint vector: legs and pelvis 0, relaxed arms, head 0 (clipped)."""
-    return _geom(params).default_q.copy()
-
-
-def _q_array(q: ArrayLike) -> FloatArray:
-    qa = np.asarray(q, dtype=float)
-    if qa.shape != (N_JOINTS,):
-        raise ValueError(f"q must have {N_JOINTS} entries, got shape {qa.shape}")
-    return qa
-
-
-# --- compiled scalar kernels (row-major 9-tuples) ---------------------------------------
-
-
-@jit
-def _mul_rz(m: Mat, a: float) -> Mat:
-    """``m @ Rz(a)``."""
-    c, s = cos(a), sin(a)
-    m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
-    return (
-        m0 * c + m1 * s, m1 * c - m0 * s, m2,
-        m3 * c + m4 * s, m4 * c - m3 * s, m5,
-        m6 * c + m7 * s, m7 * c - m6 * s, m8,
-    )  # fmt: skip
-
-
-@jit
-def _mul_rx(m: Mat, a: float) -> Mat:
-    """``m @ Rx(a)``."""
-    c, s = cos(a), sin(a)
-    m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
-    return (
-        m0, m1 * c + m2 * s, m2 * c - m1 * s,
-        m3, m4 * c + m5 * s, m5 * c - m4 * s,
-        m6, m7 * c + m8 * s, m8 * c - m7 * s,
-    )  # fmt: skip
-
-
-@jit
-def _mul_ry(m: Mat, a: float) -> Mat:
-    """``m @ Ry(a)``."""
-    c, s = cos(a), sin(a)
-    m0, m1, m2, m3, m4, m5, m6, m7, m8 = m
-    return (
-        m0 * c - m2 * s, m1, m0 * s + m2 * c,
-        m3 * c - m5 * s, m4, m3 * s + m5 * c,
-        m6 * c - m8 * s, m7, m6 * s + m8 * c,
-    )  # fmt: skip
-
-
-@jit
-def _pelvis(c: FloatArray, pb: Vec, rb: Mat, q_pyaw: float, q_proll: float) -> tuple[Mat, Vec, Vec]:
-    """Pelvis rotation ``R_body Rz(pelvis_yaw) Rx(pelvis_roll)`` and the world positions of
-    the left and right hip points."""
-    rp = _mul_rx(_mul_rz(rb, q_pyaw), q_proll)
-    hs, ph = c[_HALF_SPACING], c[_PELVIS_TO_HIP]
-    bx = pb[0] - ph * rp[2]
-    by = pb[1] - ph * rp[5]
-    bz = pb[2] - ph * rp[8]
-    hip_l = (bx + hs * rp[1], by + hs * rp[4], bz + hs * rp[7])
-    hip_r = (bx - hs * rp[1], by - hs * rp[4], bz - hs * rp[7])
-    return rp, hip_l, hip_r
-
-
-@jit
-def _clip(q: FloatArray, idx: np.ndarray, lo: FloatArray, hi: FloatArray) -> int:
-    """Clip ``q[i]`` for ``i`` in ``idx`` into ``[lo[i], hi[i]]``; the clipped ``i`` as bits."""
-    clipped = 0
-    for i in idx:
-        if q[i] < lo[i]:
-            q[i] = lo[i]
-            clipped |= 1 << i
-        elif q[i] > hi[i]:
-            q[i] = hi[i]
-            clipped |= 1 << i
-    return clipped
-
-
-# --- inverse kinematics ---------------------------------------------------------------
+# --- inverse kinematics (compiled scalar kernels, row-major 9-tuples) -------------------
 
 
 @jit
@@ -357,93 +217,3 @@ def solve(
         return IKResult(q, False, (), reachable)
     names = tuple(n for i, n in enumerate(JOINT_NAMES) if clipped >> i & 1)
     return IKResult(q, True, names, reachable)
-
-
-# --- forward kinematics ---------------------------------------------------------------
-
-
-@jit
-def _leg_chain(
-    c: FloatArray, q: FloatArray, i0: int, rp: Mat, hip: Vec
-) -> tuple[Mat, Vec, Mat, Vec, Mat]:
-    """Thigh rotation, knee, shank rotation, ankle, foot rotation of one leg."""
-    rt = _mul_ry(_mul_rx(_mul_rz(rp, q[i0]), q[i0 + 1]), q[i0 + 2])
-    l1, l2 = c[_L1], c[_L2]
-    knee = (hip[0] - l1 * rt[2], hip[1] - l1 * rt[5], hip[2] - l1 * rt[8])
-    rs = _mul_ry(rt, q[i0 + 3])
-    ankle = (knee[0] - l2 * rs[2], knee[1] - l2 * rs[5], knee[2] - l2 * rs[8])
-    rf = _mul_rx(_mul_ry(rs, q[i0 + 4]), q[i0 + 5])
-    return rt, knee, rs, ankle, rf
-
-
-@jit
-def _feet(c: FloatArray, q: FloatArray, pb: Vec, rb: Mat) -> tuple[Vec, Mat, Vec, Mat]:
-    """Both ankle points and sole rotations."""
-    rp, hip_l, hip_r = _pelvis(c, pb, rb, q[0], q[1])
-    left = _leg_chain(c, q, _IL, rp, hip_l)
-    right = _leg_chain(c, q, _IR, rp, hip_r)
-    return left[3], left[4], right[3], right[4]
-
-
-@jit
-def _frames(
-    c: FloatArray, q: FloatArray, pb: Vec, rb: Mat
-) -> tuple[Mat, Vec, tuple[Mat, Vec, Mat, Vec, Mat], Vec, tuple[Mat, Vec, Mat, Vec, Mat]]:
-    """Pelvis rotation, then each leg's hip point and chain (:func:`_leg_chain`)."""
-    rp, hip_l, hip_r = _pelvis(c, pb, rb, q[0], q[1])
-    return (
-        rp, hip_l, _leg_chain(c, q, _IL, rp, hip_l), hip_r, _leg_chain(c, q, _IR, rp, hip_r)
-    )
-
-
-class FeetPose(NamedTuple):
-    """The world ankle points (3-tuples) and sole rotations (row-major 9-tuples)."""
-
-    ankle_left: Vec
-    rot_left: Mat
-    ankle_right: Vec
-    rot_right: Mat
-
-
-def forward_feet(
-    params: RobotParams, q: ArrayLike, body_pos: ArrayLike, body_rot: ArrayLike
-) -> FeetPose:
-    """World ankle points and sole orientations of both legs.
-
-    ``q`` is the 24-joint vector; ``body_pos``/``body_rot`` the ``upper_body`` pose.
-    """
-    al, fl, ar, fr = _feet(_geom(params).consts, _q_array(q), as_vec3(body_pos), as_rows9(body_rot))
-    return FeetPose(al, fl, ar, fr)
-
-
-class LegFrames(NamedTuple):
-    """World frames along one leg (joint points and the rotations of the links below)."""
-
-    hip: FloatArray
-    thigh_rot: FloatArray
-    knee: FloatArray
-    shank_rot: FloatArray
-    ankle: FloatArray
-    foot_rot: FloatArray
-
-
-def _np_mat(m: Mat) -> FloatArray:
-    return np.array(m).reshape(3, 3)
-
-
-def leg_frames(
-    params: RobotParams, q: ArrayLike, body_pos: ArrayLike, body_rot: ArrayLike
-) -> tuple[FloatArray, LegFrames, LegFrames]:
-    """Pelvis rotation and both legs' frames ``(R_pelvis, left, right)`` in the world."""
-    rp, hip_l, chain_l, hip_r, chain_r = _frames(
-        _geom(params).consts, _q_array(q), as_vec3(body_pos), as_rows9(body_rot)
-    )
-    out = []
-    for hip, (rt, knee, rs, ankle, rf) in ((hip_l, chain_l), (hip_r, chain_r)):
-        out.append(
-            LegFrames(
-                np.array(hip), _np_mat(rt), np.array(knee), _np_mat(rs), np.array(ankle),
-                _np_mat(rf),
-            )
-        )  # fmt: skip
-    return _np_mat(rp), out[0], out[1]
