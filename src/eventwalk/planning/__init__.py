@@ -3,8 +3,9 @@
 Modules: :mod:`.footsteps` (footholds), :mod:`.zmp` (piecewise-linear ZMP reference),
 :mod:`.swing_foot` (quintics), :mod:`.load` (load distribution), :mod:`.three_mass` (eq. 1),
 :mod:`.bspline` (cubic B-splines), :mod:`.collocation` (the CoG boundary value problem),
-:mod:`.segment` (phase segments), :mod:`.timeline` (their references and editing) and
-:mod:`.pattern` (the pattern generator).
+:mod:`.segment` (phase segments), :mod:`.timeline` (their references and editing),
+:mod:`.support_height` (the support height's blends) and :mod:`.pattern` (the pattern
+generator).
 """
 
 from eventwalk.planning.bspline import SplineTrajectory, bspline_basis

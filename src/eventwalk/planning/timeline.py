@@ -3,11 +3,8 @@ edited for the events.
 
 The segments and their layout: :mod:`~eventwalk.planning.segment`.
 
-Support height ``z_s(t)`` (the upper body's height is ``z_s + cog_height``): starts at the
-standing feet's mean ground height and blends, rest-to-rest with the quintic smoothstep
-``q(s) = 10 s^3 - 15 s^4 + 6 s^5``, to the new stance foot's ground height over each whole
-step (from the DSP's start to the end of its SSP; over the final DSP and the standing at the
-end of the walk). On flat ground it is constant. The ZMP's height ``z_p`` is the ground height
+The support height ``z_s(t)`` (the upper body's height is ``z_s + cog_height``):
+:mod:`~eventwalk.planning.support_height`. The ZMP's height ``z_p`` is the ground height
 under the ZMP: interpolated with the ZMP between the two feet in a DSP.
 
 Editing, for the event phases (method.md §5): :meth:`Timeline.set_foothold` (the foothold
@@ -23,7 +20,7 @@ from __future__ import annotations
 from bisect import bisect_right
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, TypeVar, overload
+from typing import overload
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -31,6 +28,7 @@ from numpy.typing import ArrayLike
 from eventwalk.config import GaitConfig
 from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps
 from eventwalk.planning.segment import Segment, assign_geometry, segment_times
+from eventwalk.planning.support_height import blend_height, height_blends
 from eventwalk.planning.support_limits import SupportLimit
 from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory
 from eventwalk.planning.swing_retarget import MIN_REST, relift_swing, retarget_swing
@@ -54,28 +52,6 @@ class References:
     support_height: FloatArray
     support_height_acc: FloatArray
     load_left: FloatArray
-
-
-def _clip01(s: float) -> float:
-    return min(max(s, 0.0), 1.0)
-
-
-def _clip01_array(s: FloatArray) -> FloatArray:
-    return np.clip(s, 0.0, 1.0)
-
-
-T = TypeVar("T", float, FloatArray)
-
-
-def _smoothstep(s: T) -> tuple[T, T, T]:
-    """``q = 10 s^3 - 15 s^4 + 6 s^5`` and its first two derivatives at ``s`` in [0, 1] (a
-    float or an array: the same arithmetic)."""
-    s2 = s * s
-    return (
-        s2 * s * (10.0 - 15.0 * s + 6.0 * s2),
-        30.0 * s2 * (1.0 - s) ** 2,
-        60.0 * s * (1.0 - s) * (1.0 - 2.0 * s),
-    )
 
 
 class Timeline:
@@ -115,11 +91,7 @@ class Timeline:
         self._pk_dzmp = np.array([s.dzmp for s in segs])
         self._pk_zp = np.array([(s.zp0, s.zp1 - s.zp0, s.load0, s.load1 - s.load0) for s in segs])
         self._pk_feet = np.array([(s.left, s.right) for s in segs])  # (n_seg, 2, 3)
-        self._blends = [
-            (s.t0, s.blend_t1, s.height_to - s.height_from)
-            for s in self.segments
-            if s.kind == "DSP" and s.height_to != s.height_from and s.blend_t1 > s.t0
-        ]
+        self._blends = height_blends(segs)
 
     def _assign_geometry(self) -> None:
         assign_geometry(self.segments, self.gait, self.footsteps, self.left0, self.right0,
@@ -186,27 +158,10 @@ class Timeline:
     def support_height(
         self, t: float | FloatArray
     ) -> tuple[float, float, float] | tuple[FloatArray, FloatArray, FloatArray]:
-        """``z_s``, ``zd_s``, ``zdd_s`` at ``t`` (module doc): floats for a float, arrays of
-        the shape of ``t`` for an array (the same arithmetic)."""
-        z: Any
-        zd: Any
-        zdd: Any
-        clip: Any
-        if isinstance(t, float):
-            tt: Any = t
-            z, zd, zdd = self.base_height, 0.0, 0.0
-            clip = _clip01
-        else:
-            tt = np.asarray(t, dtype=np.float64)
-            z, zd, zdd = np.full(tt.shape, self.base_height), np.zeros(tt.shape), np.zeros(tt.shape)
-            clip = _clip01_array
-        for t0, t1, dz in self._blends:
-            d = t1 - t0
-            q, dq, ddq = _smoothstep(clip((tt - t0) / d))
-            z = z + dz * q
-            zd = zd + (dz / d) * dq
-            zdd = zdd + (dz / (d * d)) * ddq
-        return z, zd, zdd
+        """``z_s``, ``zd_s``, ``zdd_s`` at ``t``
+        (:func:`~eventwalk.planning.support_height.blend_height`): floats for a float, arrays
+        of the shape of ``t`` for an array (the same arithmetic)."""
+        return blend_height(self.base_height, self._blends, t)
 
     def evaluate(self, t: ArrayLike) -> References:
         """All references at the increasing times ``t`` (m,), vectorized over the segments."""
