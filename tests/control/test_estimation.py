@@ -7,8 +7,9 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from fk_fixture import forward_feet
 
-from eventwalk.control import leg_fk, leg_geometry
+from eventwalk.control import leg_geometry
 from eventwalk.control.estimation import StateEstimator
 from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
 from eventwalk.records import SensorRecord, Wrench
@@ -19,14 +20,6 @@ from eventwalk.sim.scene import compile_scene
 
 P = RobotParams()
 I3 = np.eye(3)
-
-def forward_feet(
-    q: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`leg_fk.forward_feet` as arrays ``(p_left, R_left, p_right, R_right)``."""
-    pl, rl, pr, rr = leg_fk.forward_feet(P, q, body_pos, body_rot)
-    return np.array(pl), np.reshape(rl, (3, 3)), np.array(pr), np.reshape(rr, (3, 3))
-
 
 
 NO_LOAD = Wrench(np.zeros(3), np.zeros(3))

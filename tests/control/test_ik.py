@@ -8,8 +8,9 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from fk_fixture import forward_feet
 
-from eventwalk.control import ik, leg_fk, leg_geometry
+from eventwalk.control import ik, leg_geometry
 from eventwalk.control.kinematics import matrix_to_quat, rot_x, rot_y, rot_z, rpy_to_matrix
 from eventwalk.robot.model import compile_model, standing_pose
 from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, RobotParams
@@ -17,14 +18,6 @@ from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, RobotParams
 P = RobotParams()
 IDX = {n: i for i, n in enumerate(JOINT_NAMES)}
 LEG6 = LEG_JOINTS[:6]
-
-def forward_feet(
-    q: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`leg_fk.forward_feet` as arrays ``(p_left, R_left, p_right, R_right)``."""
-    pl, rl, pr, rr = leg_fk.forward_feet(P, q, body_pos, body_rot)
-    return np.array(pl), np.reshape(rl, (3, 3)), np.array(pr), np.reshape(rr, (3, 3))
-
 
 
 def random_q(rng: np.random.Generator, margin: float = 0.02) -> np.ndarray:

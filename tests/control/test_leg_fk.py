@@ -8,6 +8,7 @@ import math
 import mujoco
 import numpy as np
 import pytest
+from fk_fixture import forward_feet
 
 from eventwalk.control import leg_fk
 from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
@@ -15,14 +16,6 @@ from eventwalk.robot.model import compile_model, standing_pose
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
 
 P = RobotParams()
-
-
-def forward_feet(
-    q: np.ndarray, body_pos: np.ndarray, body_rot: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """:func:`leg_fk.forward_feet` as arrays ``(p_left, R_left, p_right, R_right)``."""
-    pl, rl, pr, rr = leg_fk.forward_feet(P, q, body_pos, body_rot)
-    return np.array(pl), np.reshape(rl, (3, 3)), np.array(pr), np.reshape(rr, (3, 3))
 
 
 def test_feet_and_frames_match_the_mujoco_model() -> None:
