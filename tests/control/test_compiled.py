@@ -1,6 +1,7 @@
-"""The compiled kernels (``control.kinematics.jit``) compute bit for bit what the same code
+"""The compiled kernels (``eventwalk.jit.jit``) compute bit for bit what the same code
 computes interpreted: numba compiles without fast-math, so compiling changed no number of
-the closed loop. The interpreted run is a subprocess with ``NUMBA_DISABLE_JIT=1``."""
+the closed loop. The interpreted run is a subprocess with ``NUMBA_DISABLE_JIT=1`` (its
+:func:`~eventwalk.jit.fma` the exact sum rounded once)."""
 
 from __future__ import annotations
 
@@ -17,6 +18,8 @@ from eventwalk.control import ik, leg_fk
 from eventwalk.control.estimation import StateEstimator
 from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
 from eventwalk.control.stabilizer import FootTask, Inclination, Stabilizer
+from eventwalk.planning.bspline import SplineTrajectory
+from eventwalk.planning.swing_foot import stop_trajectory, swing_trajectory
 from eventwalk.records import SensorRecord, Wrench
 from eventwalk.robot.params import RobotParams
 
@@ -48,6 +51,13 @@ def outputs() -> list[Any]:
         ]  # fmt: skip
         off = stab.update(Inclination(*rng.normal(scale=0.02, size=4).tolist()), *foot)
         out.append([list(off.left), list(off.right)])
+        spline = SplineTrajectory(rng.normal(), 0.05, rng.normal(size=(12, 2)))
+        swing = swing_trajectory(rng.normal(size=3), rng.normal(size=3), 0.8, 0.1)
+        stop = stop_trajectory(rng.normal(size=3), rng.normal(size=3), rng.normal(size=3), 0.1)
+        for u in rng.uniform(-0.1, 1.1, size=3).tolist():
+            out.append(spline.state_rows(spline.t0 + u * (spline.t1 - spline.t0)).tolist())
+            out.append([x.tolist() for x in swing.eval(u * 0.8)])
+            out.append([x.tolist() for x in stop.eval(u * 0.1)])
     return json.loads(json.dumps(out, default=repr))
 
 

@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
 from numpy.typing import ArrayLike
 
+from eventwalk.jit import jit
 from eventwalk.types import FloatArray
 
 Rows9 = tuple[float, float, float, float, float, float, float, float, float]
@@ -33,10 +33,6 @@ Vec3 = tuple[float, float, float]
 
 _F64 = np.dtype(np.float64)
 
-jit = numba.njit(cache=True)
-"""The control loop's compiled scalar kernels: nopython mode, IEEE arithmetic as in Python
-(no fast-math), compiled once and cached on disk (a fresh process loads the machine code)."""
-
 __all__ = [
     "Rows9",
     "Vec3",
@@ -44,6 +40,7 @@ __all__ = [
     "as_floats",
     "as_rows9",
     "as_vec3",
+    "jit",
     "matrix_to_quat",
     "matrix_to_rpy",
     "matrix_to_ypr",

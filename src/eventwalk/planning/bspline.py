@@ -18,17 +18,20 @@ import math
 from typing import TypeVar
 
 import numpy as np
+from numba.extending import register_jitable
 from numpy.typing import ArrayLike, NDArray
 
+from eventwalk.jit import fma, jit
 from eventwalk.types import FloatArray
 
 T = TypeVar("T", float, FloatArray)
 
 
+@register_jitable
 def basis_columns(u: T, deriv: int = 0) -> tuple[T, T, T, T]:
     """The four non-zero uniform cubic B-spline basis values at ``u in [0, 1]`` (module
     doc), a float or an array (the same arithmetic); derivatives with respect to ``u``
-    (divide by ``h^deriv`` for time)."""
+    (divide by ``h^deriv`` for time). Compiled kernels call it too."""
     if deriv == 0:
         w = 1.0 - u
         u2 = u * u
@@ -98,29 +101,42 @@ class SplineTrajectory:
 
     def state_rows(self, t: float) -> FloatArray:
         """:meth:`state` as one ``(3, k)`` array (rows: position, velocity, acceleration)."""
-        s = (t - self.t0) * self._inv_h
-        n = self.n_intervals
-        j = int(math.floor(s))
-        if j < 0:
-            j, u = 0, 0.0
-        elif j >= n:
-            j, u = n - 1, 1.0
-        else:
-            u = s - j
-        ih = self._inv_h
-        ih2 = ih * ih
-        b0, b1, b2 = basis_columns(u, 0), basis_columns(u, 1), basis_columns(u, 2)
-        M = np.array(
-            (
-                b0[0], b0[1], b0[2], b0[3],
-                b1[0] * ih, b1[1] * ih, b1[2] * ih, b1[3] * ih,
-                b2[0] * ih2, b2[1] * ih2, b2[2] * ih2, b2[3] * ih2,
-            )
-        ).reshape(3, 4)  # fmt: skip
-        # ``.dot`` computes the same product as ``@`` (one BLAS call), with less overhead
-        return M.dot(self.coeffs[j : j + 4])
+        return _state_rows(self.coeffs, self.t0, self._inv_h, self.n_intervals, t)
 
     def state(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Position, velocity, acceleration ``(k,)`` each at one time (fast scalar path)."""
         r = self.state_rows(t)
         return r[0], r[1], r[2]
+
+
+@jit
+def _state_rows(c: FloatArray, t0: float, inv_h: float, n: int, t: float) -> FloatArray:
+    """Position, velocity and acceleration ``(3, k)`` of the spline with coefficients ``c``
+    at ``t`` (held outside ``[t0, t0 + n h]``): the three rows of :func:`basis_columns`
+    (scaled by ``1/h``, ``1/h^2``) times ``c[j : j + 4]``, each product a chain of
+    :func:`~eventwalk.jit.fma` (the arithmetic of NumPy's ``@`` here)."""
+    s = (t - t0) * inv_h
+    j = int(math.floor(s))
+    if j < 0:
+        j, u = 0, 0.0
+    elif j >= n:
+        j, u = n - 1, 1.0
+    else:
+        u = s - j
+    ih2 = inv_h * inv_h
+    b0, b1, b2 = basis_columns(u, 0), basis_columns(u, 1), basis_columns(u, 2)
+    m = (
+        (b0[0], b0[1], b0[2], b0[3]),
+        (b1[0] * inv_h, b1[1] * inv_h, b1[2] * inv_h, b1[3] * inv_h),
+        (b2[0] * ih2, b2[1] * ih2, b2[2] * ih2, b2[3] * ih2),
+    )
+    k = c.shape[1]
+    out = np.empty((3, k))
+    for r in range(3):
+        row = m[r]
+        for col in range(k):
+            acc = 0.0
+            for i in range(4):
+                acc = fma(row[i], c[j + i, col], acc)
+            out[r, col] = acc
+    return out

@@ -23,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
+from eventwalk.jit import fma, jit
 from eventwalk.types import FloatArray
 
 _POW6 = np.arange(6.0)
@@ -112,8 +113,8 @@ class PiecewiseQuintic:
 
     def eval(self, tau: float | ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Position, velocity, acceleration at local time ``tau``: ``(d,)`` each for a float
-        (the 1 kHz path: a handful of small NumPy operations), ``(m, d)`` for ``(m,)`` times
-        (:meth:`eval_sorted` in increasing order).
+        (the 1 kHz path: one compiled call, :func:`_eval_rows`), ``(m, d)`` for ``(m,)``
+        times (:meth:`eval_sorted` in increasing order).
 
         The two paths compute the same polynomial with matrix products of different shapes,
         which round differently in the last bits: with the float path's arithmetic for the
@@ -130,27 +131,10 @@ class PiecewiseQuintic:
                     dst[order] = src
                 return out[0], out[1], out[2]
             tau = float(ta)
-        bl = self._blist
-        if tau >= bl[-1]:
+        if tau >= self.duration:
             p, v, a = self._end
             return p.copy(), v.copy(), a.copy()
-        if tau < 0.0:
-            tau = 0.0
-        i = 0
-        n = len(bl) - 1
-        while i < n - 1 and tau >= bl[i + 1]:
-            i += 1
-        s = tau - bl[i]
-        s2 = s * s
-        s3 = s2 * s
-        M = np.array(
-            (
-                (1.0, s, s2, s3, s2 * s2, s3 * s2),
-                (0.0, 1.0, 2.0 * s, 3.0 * s2, 4.0 * s3, 5.0 * s2 * s2),
-                (0.0, 0.0, 2.0, 6.0 * s, 12.0 * s2, 20.0 * s3),
-            )
-        )
-        r = M @ self.coeffs[i]
+        r = _eval_rows(self.breaks, self.coeffs, tau)
         return r[0], r[1], r[2]
 
     def eval_sorted(self, tau: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -177,6 +161,38 @@ class PiecewiseQuintic:
         """Position, velocity and acceleration at ``tau = T``."""
         p, v, a = self._end
         return p.copy(), v.copy(), a.copy()
+
+
+@jit
+def _eval_rows(breaks: FloatArray, coeffs: FloatArray, tau: float) -> FloatArray:
+    """Position, velocity and acceleration ``(3, d)`` at local time ``tau < T`` of the pieces
+    ``coeffs`` (n, 6, d) on ``breaks`` (clamped at 0): the powers of ``s = tau - b_i`` and
+    their derivatives times the piece's coefficients, each product a chain of
+    :func:`~eventwalk.jit.fma` (the arithmetic of NumPy's ``@`` here)."""
+    if tau < 0.0:
+        tau = 0.0
+    i = 0
+    n = breaks.size - 1
+    while i < n - 1 and tau >= breaks[i + 1]:
+        i += 1
+    s = tau - breaks[i]
+    s2 = s * s
+    s3 = s2 * s
+    m = (
+        (1.0, s, s2, s3, s2 * s2, s3 * s2),
+        (0.0, 1.0, 2.0 * s, 3.0 * s2, 4.0 * s3, 5.0 * s2 * s2),
+        (0.0, 0.0, 2.0, 6.0 * s, 12.0 * s2, 20.0 * s3),
+    )
+    d = coeffs.shape[2]
+    out = np.empty((3, d))
+    for r in range(3):
+        row = m[r]
+        for col in range(d):
+            acc = 0.0
+            for k in range(6):
+                acc = fma(row[k], coeffs[i, k, col], acc)
+            out[r, col] = acc
+    return out
 
 
 def quintic(
