@@ -112,10 +112,10 @@ _CONTROLLER_STAGES = (
     ("stabilizer", "", "_stabilize", False),
     ("foot heights", "", "_foot_heights", False),
     ("body lowering", "", "_lower_body", False),
-    ("leg targets (2 calls, 1 in feedforward)", "", "_leg_targets", False),
+    ("leg targets (the pattern's)", "", "_leg_targets", False),
     ("leg IK (2 calls, 1 in feedforward)", "", "_solve_legs", False),
     ("CoM match", "", "_match_com", False),
-    ("feedforward (its targets and IK too)", "", "_feedforward", False),
+    ("feedforward (its IK too)", "", "_feedforward", False),
     ("phase feedback", "module", "phase_feedback", False),
     ("telemetry", "module", "telemetry", False),
 )

@@ -23,12 +23,12 @@ class Side(StrEnum):
     @property
     def other(self) -> Side:
         """The other foot."""
-        return Side.RIGHT if self is Side.LEFT else Side.LEFT
+        return RIGHT if self is LEFT else LEFT
 
     @property
     def sign(self) -> float:
         """``+1`` for the left foot, ``-1`` for the right (the side's ``y`` direction)."""
-        return 1.0 if self is Side.LEFT else -1.0
+        return 1.0 if self is LEFT else -1.0
 
 
 LEFT, RIGHT = Side.LEFT, Side.RIGHT

@@ -18,6 +18,7 @@ from eventwalk.walking.stages import (
     heel_lift_foot,
     leg_targets,
     match_com,
+    offset_targets,
     three_mass_com,
 )
 
@@ -66,11 +67,12 @@ def test_the_estimate_is_anchored_at_the_force_controlled_feet_on_the_ground() -
 
 def test_leg_targets_add_the_offsets_and_the_com_correction() -> None:
     cmd = command()
-    plain = leg_targets(cmd, None, (0.0, 0.0, 0.05), (0.01, 0.0, 0.0), ANKLE)
+    plain = leg_targets(cmd, (0.0, 0.0, 0.05), (0.01, 0.0, 0.0), ANKLE)
     assert plain.body == pytest.approx((0.11, 0.0, 0.85))
     assert plain.rot_left == EYE9 and plain.rot_right == EYE9
     off = FootOffsets(FootOffset(0.0, 0.0, -0.01), FootOffset(0.1, 0.0, 0.02))
-    x = leg_targets(cmd, off, (0.0, 0.0, 0.05), (0.01, 0.0, 0.0), ANKLE)
+    x = offset_targets(plain, off)
+    assert x.body == plain.body
     assert x.ankle_left[2] == pytest.approx(plain.ankle_left[2] - 0.01)
     assert x.ankle_right[2] == pytest.approx(plain.ankle_right[2] + 0.02)
     assert x.rot_right != EYE9 and x.rot_right[4] == pytest.approx(np.cos(0.1))

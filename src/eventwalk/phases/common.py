@@ -6,6 +6,9 @@ from eventwalk.phases.base import Command
 from eventwalk.planning.pattern import PatternSample
 from eventwalk.types import LEFT, RIGHT, PhaseName, Side
 
+_SWING: dict[str, Side] = {LEFT: RIGHT, RIGHT: LEFT}
+"""The swing foot of a single support (none in double support, ``"both"``)."""
+
 
 def command_from_sample(
     sample: PatternSample, phase: PhaseName, force_left: bool | None = None,
@@ -29,5 +32,5 @@ def command_from_sample(
         sample.load_left,
         support in ("both", LEFT) if force_left is None else force_left,
         support in ("both", RIGHT) if force_right is None else force_right,
-        None if support == "both" else Side(support).other,
+        _SWING.get(support),
     )

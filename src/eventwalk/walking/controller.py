@@ -13,7 +13,8 @@ records (the cycle's state between cycles is the controller's, assigned only in
                  -> foot support       FootSupport     partial footholds (beyond the paper)
                  -> foot heights       FootOffsets     + descent and swing-height feedback
                  -> body lowering      Command         the glide's share of the descent
-                 -> leg targets        LegTargets      body and ankle poses
+                 -> leg targets        LegTargets      body and ankle poses (the pattern's,
+                                                       then with the offsets)
                  -> leg IK             IKResult        closed form, toe-off
                  -> CoM matching       ComMatch        the body position's CoM correction
                  -> feedforward        FloatArray      nominal joint velocity
@@ -72,6 +73,7 @@ from eventwalk.walking.stages import (
     leg_margins,
     leg_targets,
     match_com,
+    offset_targets,
     phase_feedback,
     stabilizer_tasks,
     telemetry,
@@ -169,10 +171,10 @@ class WalkingController:
         """``(base_pos, base_quat, q)`` of the robot standing at the start of the walk."""
         cmd = command_from_sample(self.pattern.sample(0.0), PhaseName.DSP)
         for _ in range(20):  # converge the CoM correction
-            targets = self._leg_targets(cmd, None)
+            targets = self._leg_targets(cmd)
             sol = self._solve_legs(cmd, targets)
             self.com_correction = self._match_com(cmd, targets.body, sol.q).correction
-        return np.array(self._leg_targets(cmd, None).body), np.array(QUAT_ID), sol.q
+        return np.array(self._leg_targets(cmd).body), np.array(QUAT_ID), sol.q
 
     @property
     def events(self) -> list[StepEvent]:
@@ -201,10 +203,11 @@ class WalkingController:
         edge = self._edge_support(s, cmd, contact, est)
         offsets = self._foot_heights(cmd, est, contact, offsets, lowering)
         cmd = self._lower_body(cmd)
-        targets = self._leg_targets(cmd, offsets)
+        nominal = self._leg_targets(cmd)
+        targets = offset_targets(nominal, offsets)
         sol = self._solve_legs(cmd, targets)
         com = self._match_com(cmd, targets.body, sol.q)
-        qd = self._feedforward(cmd, targets.body)
+        qd = self._feedforward(cmd, nominal)
         # the state for the next cycle
         self.com_correction = com.correction
         self._q_last = sol.q
@@ -329,9 +332,10 @@ class WalkingController:
         cog[2] += body_dz
         return cmd._replace(cog_pos=cog)
 
-    def _leg_targets(self, cmd: Command, offsets: FootOffsets | None) -> LegTargets:
-        """The IK's targets (:func:`stages.leg_targets`) with this cycle's CoM correction."""
-        return leg_targets(cmd, offsets, self.body_offset, self.com_correction, self.ankle)
+    def _leg_targets(self, cmd: Command) -> LegTargets:
+        """The pattern's IK targets (:func:`stages.leg_targets`) with this cycle's CoM
+        correction (``step`` adds the offsets: :func:`stages.offset_targets`)."""
+        return leg_targets(cmd, self.body_offset, self.com_correction, self.ankle)
 
     def _solve_legs(self, cmd: Command, x: LegTargets) -> ik.IKResult:
         """The leg IK of the targets, with toe-off of a swing foot whose ankle would near its
@@ -371,17 +375,15 @@ class WalkingController:
         robot_com = self.estimator.com(q, body, QUAT_ID)
         return match_com(three_mass_com(self.masses, cmd), robot_com, self.com_correction)
 
-    def _feedforward(self, cmd: Command, body: Vec3) -> FloatArray:
+    def _feedforward(self, cmd: Command, nominal: LegTargets) -> FloatArray:
         """The servos' velocity feedforward: the derivative of the *nominal* joint motion.
 
-        The IK of the pattern without the stabilizer's offsets (same body), unfiltered, so
-        the joints follow the pattern without lag; the stabilizer's small, fast corrections
-        get no feedforward (differentiated, they would drive the damping loop). In a cycle
-        in which a phase folded an offset into the plan (the nominal command jumps, the
-        total does not) the previous feedforward is kept.
+        The IK of the pattern's targets ``nominal`` (without the stabilizer's offsets, the
+        same body), unfiltered, so the joints follow the pattern without lag; the
+        stabilizer's small, fast corrections get no feedforward (differentiated, they would
+        drive the damping loop). In a cycle in which a phase folded an offset into the plan
+        (the nominal command jumps, the total does not) the previous feedforward is kept.
         """
-        pattern = self._leg_targets(cmd, None)
-        nominal = LegTargets(body, *pattern[1:])
         qn = self._solve_legs(cmd, nominal).q
         qn_prev = self._qn_prev
         if qn_prev is not None and not cmd.folded:

@@ -137,23 +137,25 @@ def stabilizer_tasks(
     )  # fmt: skip
 
 
-def leg_targets(
-    cmd: Command, offsets: FootOffsets | None, body_offset: Vec3, correction: Vec3,
-    ankle: Vec3,
-) -> LegTargets:
-    """Body position ``x_b - body_offset + c`` (``c`` the CoM ``correction``) and the ankle
-    poses: the feet's ground points raised by ``ankle``, with the stabilizer's offsets
-    (``None``: the pattern alone)."""
+def leg_targets(cmd: Command, body_offset: Vec3, correction: Vec3, ankle: Vec3) -> LegTargets:
+    """The pattern's targets: body position ``x_b - body_offset + c`` (``c`` the CoM
+    ``correction``) and the ankle poses, the feet's ground points raised by ``ankle``, level
+    (the feedforward's targets; :func:`offset_targets` adds the stabilizer's offsets)."""
     c0, c1, c2 = correction
     g0, g1, g2 = cmd.cog_pos.tolist()
     b0, b1, b2 = body_offset
     body = (g0 - b0 + c0, g1 - b1 + c1, g2 - b2 + c2)
     al, ar = ankle_points(cmd, ankle)
-    if offsets is None:
-        return LegTargets(body, al, EYE9, ar, EYE9)
+    return LegTargets(body, al, EYE9, ar, EYE9)
+
+
+def offset_targets(x: LegTargets, offsets: FootOffsets) -> LegTargets:
+    """The pattern's targets ``x`` with the stabilizer's offsets: each ankle raised by its
+    ``dz``, each sole rolled and pitched (the same body position)."""
+    al, ar = x.ankle_left, x.ankle_right
     ol, orr = offsets.left, offsets.right
     return LegTargets(
-        body,
+        x.body,
         (al[0], al[1], al[2] + ol.dz),
         rpy_to_rows(ol.roll, ol.pitch, 0.0),
         (ar[0], ar[1], ar[2] + orr.dz),
