@@ -101,7 +101,9 @@ class SplineTrajectory:
 
     def state_rows(self, t: float) -> FloatArray:
         """:meth:`state` as one ``(3, k)`` array (rows: position, velocity, acceleration)."""
-        return _state_rows(self.coeffs, self.t0, self._inv_h, self.n_intervals, t)
+        out = np.empty((3, self.dim))
+        _state_rows(self.coeffs, self.t0, self._inv_h, self.n_intervals, t, out)
+        return out
 
     def state(self, t: float) -> tuple[FloatArray, FloatArray, FloatArray]:
         """Position, velocity, acceleration ``(k,)`` each at one time (fast scalar path)."""
@@ -110,11 +112,13 @@ class SplineTrajectory:
 
 
 @jit
-def _state_rows(c: FloatArray, t0: float, inv_h: float, n: int, t: float) -> FloatArray:
-    """Position, velocity and acceleration ``(3, k)`` of the spline with coefficients ``c``
-    at ``t`` (held outside ``[t0, t0 + n h]``): the three rows of :func:`basis_columns`
-    (scaled by ``1/h``, ``1/h^2``) times ``c[j : j + 4]``, each product a chain of
-    :func:`~eventwalk.jit.fma` (the arithmetic of NumPy's ``@`` here)."""
+def _state_rows(
+    c: FloatArray, t0: float, inv_h: float, n: int, t: float, out: FloatArray
+) -> None:
+    """Position, velocity and acceleration ``(3, k)`` into ``out`` of the spline with
+    coefficients ``c`` at ``t`` (held outside ``[t0, t0 + n h]``): the three rows of
+    :func:`basis_columns` (scaled by ``1/h``, ``1/h^2``) times ``c[j : j + 4]``, each product
+    a chain of :func:`~eventwalk.jit.fma` (the arithmetic of NumPy's ``@`` here)."""
     s = (t - t0) * inv_h
     j = int(math.floor(s))
     if j < 0:
@@ -130,13 +134,10 @@ def _state_rows(c: FloatArray, t0: float, inv_h: float, n: int, t: float) -> Flo
         (b1[0] * inv_h, b1[1] * inv_h, b1[2] * inv_h, b1[3] * inv_h),
         (b2[0] * ih2, b2[1] * ih2, b2[2] * ih2, b2[3] * ih2),
     )
-    k = c.shape[1]
-    out = np.empty((3, k))
     for r in range(3):
         row = m[r]
-        for col in range(k):
+        for col in range(c.shape[1]):
             acc = 0.0
             for i in range(4):
                 acc = fma(row[i], c[j + i, col], acc)
             out[r, col] = acc
-    return out

@@ -134,7 +134,8 @@ class PiecewiseQuintic:
         if tau >= self.duration:
             p, v, a = self._end
             return p.copy(), v.copy(), a.copy()
-        r = _eval_rows(self.breaks, self.coeffs, tau)
+        r = np.empty((3, self.dim))
+        _eval_rows(self.breaks, self.coeffs, tau, r)
         return r[0], r[1], r[2]
 
     def eval_sorted(self, tau: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -164,8 +165,9 @@ class PiecewiseQuintic:
 
 
 @jit
-def _eval_rows(breaks: FloatArray, coeffs: FloatArray, tau: float) -> FloatArray:
-    """Position, velocity and acceleration ``(3, d)`` at local time ``tau < T`` of the pieces
+def _eval_rows(breaks: FloatArray, coeffs: FloatArray, tau: float, out: FloatArray) -> None:
+    """Position, velocity and acceleration ``(3, d)`` into ``out`` at local time ``tau < T`` of
+    the pieces
     ``coeffs`` (n, 6, d) on ``breaks`` (clamped at 0): the powers of ``s = tau - b_i`` and
     their derivatives times the piece's coefficients, each product a chain of
     :func:`~eventwalk.jit.fma` (the arithmetic of NumPy's ``@`` here)."""
@@ -183,16 +185,13 @@ def _eval_rows(breaks: FloatArray, coeffs: FloatArray, tau: float) -> FloatArray
         (0.0, 1.0, 2.0 * s, 3.0 * s2, 4.0 * s3, 5.0 * s2 * s2),
         (0.0, 0.0, 2.0, 6.0 * s, 12.0 * s2, 20.0 * s3),
     )
-    d = coeffs.shape[2]
-    out = np.empty((3, d))
     for r in range(3):
         row = m[r]
-        for col in range(d):
+        for col in range(coeffs.shape[2]):
             acc = 0.0
             for k in range(6):
                 acc = fma(row[k], coeffs[i, k, col], acc)
             out[r, col] = acc
-    return out
 
 
 def quintic(
