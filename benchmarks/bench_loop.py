@@ -113,6 +113,7 @@ _CONTROLLER_STAGES = (
     ("foot heights", "", "_foot_heights", False),
     ("body lowering", "", "_lower_body", False),
     ("leg targets (the pattern's)", "", "_leg_targets", False),
+    ("offset targets", "module", "offset_targets", False),
     ("leg IK (2 calls, 1 in feedforward)", "", "_solve_legs", False),
     ("CoM match", "", "_match_com", False),
     ("feedforward (its IK too)", "", "_feedforward", False),
