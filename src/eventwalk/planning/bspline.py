@@ -118,7 +118,8 @@ def _state_rows(
     """Position, velocity and acceleration ``(3, k)`` into ``out`` of the spline with
     coefficients ``c`` at ``t`` (held outside ``[t0, t0 + n h]``): the three rows of
     :func:`basis_columns` (scaled by ``1/h``, ``1/h^2``) times ``c[j : j + 4]``, each product
-    a chain of :func:`~eventwalk.jit.fma` (the arithmetic of NumPy's ``@`` here)."""
+    a chain of :func:`~eventwalk.jit.fma` (NumPy's ``@`` for ``k >= 2``, its BLAS
+    ``dgemm``; for ``k = 1`` NumPy called ``gemv``, which sums in another order)."""
     s = (t - t0) * inv_h
     j = int(math.floor(s))
     if j < 0:

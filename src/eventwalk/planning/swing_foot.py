@@ -167,10 +167,10 @@ class PiecewiseQuintic:
 @jit
 def _eval_rows(breaks: FloatArray, coeffs: FloatArray, tau: float, out: FloatArray) -> None:
     """Position, velocity and acceleration ``(3, d)`` into ``out`` at local time ``tau < T`` of
-    the pieces
-    ``coeffs`` (n, 6, d) on ``breaks`` (clamped at 0): the powers of ``s = tau - b_i`` and
-    their derivatives times the piece's coefficients, each product a chain of
-    :func:`~eventwalk.jit.fma` (the arithmetic of NumPy's ``@`` here)."""
+    the pieces ``coeffs`` (n, 6, d) on ``breaks`` (clamped at 0): the powers of
+    ``s = tau - b_i`` and their derivatives times the piece's coefficients, each product a
+    chain of :func:`~eventwalk.jit.fma` (NumPy's ``@`` for ``d >= 2``, its BLAS ``dgemm``;
+    for ``d = 1`` NumPy called ``gemv``, which sums in another order)."""
     if tau < 0.0:
         tau = 0.0
     i = 0
