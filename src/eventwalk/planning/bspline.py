@@ -99,9 +99,11 @@ class SplineTrajectory:
         out: FloatArray = np.einsum("mi,mik->mk", B, self.coeffs[idx])
         return out[0] if scalar else out
 
-    def state_rows(self, t: float) -> FloatArray:
-        """:meth:`state` as one ``(3, k)`` array (rows: position, velocity, acceleration)."""
-        out = np.empty((3, self.dim))
+    def state_rows(self, t: float, out: FloatArray | None = None) -> FloatArray:
+        """:meth:`state` as one ``(3, k)`` array (rows: position, velocity, acceleration), or
+        written into the first ``k`` columns of ``out`` (shape ``(3, >= k)``, returned)."""
+        if out is None:
+            out = np.empty((3, self.dim))
         _state_rows(self.coeffs, self.t0, self._inv_h, self.n_intervals, t, out)
         return out
 

@@ -88,7 +88,8 @@ class PatternSample(NamedTuple):
         support: ``"both"`` or the stance :class:`~eventwalk.types.Side`.
         segment_t0, segment_t1: the running timeline segment's window (e.g. the planned SSP).
 
-    Arrays may be shared between samples: they are read-only or fresh.
+    Arrays may be shared between samples: they are read-only or fresh (``cog_pos``,
+    ``cog_vel`` and ``cog_acc`` are the rows of one fresh array).
     """
 
     t: float
@@ -341,11 +342,16 @@ class PatternGenerator:
             z0, z1 = seg.zmp0.tolist()
             d0, d1 = seg.dzmp.tolist()
             zmp = np.array((z0 + s * d0, z1 + s * d1))
-        (p0, p1), (v0, v1), (a0, a1) = plan.state_rows(t).tolist()
+        # the upper body's position, velocity, acceleration as the rows of one array: x, y
+        # from the CoG plan, z from the support height (and the height plan)
+        cog = plan.state_rows(t, np.empty((3, 3)))
         z, zd, zdd = tl.support_height(t)
         if self.height_plan is not None:
             dz, dzd, dzdd = self.height_plan.evaluate(float(t))
             z, zd, zdd = z + dz, zd + dzd, zdd + dzdd
+        cog[0, 2] = z + self.gait.cog_height
+        cog[1, 2] = zd
+        cog[2, 2] = zdd
         lp, lv, la = seg.left, _ZERO3, _ZERO3
         rp, rv, ra = seg.right, _ZERO3, _ZERO3
         if seg.kind == "SSP":
@@ -359,9 +365,9 @@ class PatternGenerator:
             seg.step,
             zmp,
             seg.zp0 + s * (seg.zp1 - seg.zp0),
-            np.array((p0, p1, z + self.gait.cog_height)),
-            np.array((v0, v1, zd)),
-            np.array((a0, a1, zdd)),
+            cog[0],
+            cog[1],
+            cog[2],
             lp,
             lv,
             la,
