@@ -58,6 +58,25 @@ class EventConfig:
     stop_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.05
     """Duration of the impact phase's stop trajectory of the swing foot [s] (at most the
     rest of the SSP)."""
+    ankle_conform: bool = True
+    """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): a loaded foot whose CoP misses
+    its reference by ``conform_cop_error`` keeps the tilt its torque admittance finds until
+    it lifts (eqs. A1-A2 of control/stabilizer.py: the return time constant
+    ``conform_tau``, the roll gain ``conform_gain_roll``), so a sole across a tile's edge
+    settles on both levels instead of staying on the edge. Event-based modes only."""
+    conform_tau: Annotated[float, Range(0.005, 100.0, "s")] = 2.0
+    """Return time constant of a loaded foot's admittance rotation [s] (the paper's is
+    ``ControlConfig.torque_tau``, 0.2 s)."""
+    conform_gain_roll: Annotated[float, Range(0.0, 1.0, "rad / (N m s)")] = 0.006
+    """Roll admittance ``K_T`` of a loaded foot [rad / (N m s)] (``ControlConfig.
+    torque_gain_roll`` otherwise; this is the pitch axis's ``torque_gain``)."""
+    conform_cop_error: Annotated[float, Range(0.0, 0.2, "m")] = 0.02
+    """CoP error (moment error over normal force) above which an axis is held [m]."""
+    conform_load: Annotated[float, Range(0.0, 2.0)] = 0.3
+    """Share of the robot's weight a foot must carry for eq. (A1) to hold an axis."""
+    conform_share: Annotated[float, Range(0.0, 1.0)] = 0.95
+    """Planned load share from which a foot counts as standing alone in eq. (A1) (in double
+    support the CoP runs off its reference on flat ground too)."""
     partial_foothold: bool = False
     """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): keep the ZMP on the part of a
     standing foot's sole that carries load when its CoP cannot reach the reference (a heel

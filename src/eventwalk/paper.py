@@ -27,6 +27,7 @@ from eventwalk.config import RunConfig
 BEYOND_PAPER: tuple[str, ...] = (
     "events.capture_step",
     "events.stub_relift",
+    "events.ankle_conform",
     "events.edge_hold",
     "events.partial_foothold",
     "events.glide_deadband",

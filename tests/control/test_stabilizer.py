@@ -188,3 +188,65 @@ def test_early_touching_swing_foot_yields_only_with_the_impact_modes(swing_yield
         assert off.right.dz == pytest.approx(10 * 3e-3 * 200.0 * 1e-3, rel=0.05)
     else:  # purely position controlled (the paper's normal mode)
         assert off.right.dz == 0.0
+
+
+
+CONFORM = (2.0, 0.006, 0.02, 0.3, 0.95)
+"""(tau_s, K_T,s, e_c, lambda_c, s_c) of eqs. (A1, A2): the defaults of EventConfig."""
+
+
+def _roll_under_side_load(
+    st: Stabilizer, n: int, *, miss: float = 0.05, fz: float = 600.0, contact: bool = True
+) -> float:
+    """The left foot carries ``fz`` with its CoP ``miss`` outside its reference (a foot
+    across a tile's edge, only its outer part supported): a constant roll moment error of
+    ``miss * fz``. The robot weighs 600 N."""
+    for _ in range(n):
+        update(
+            st, feet={L: (0.0, 0.1), R: (0.0, -0.1)},
+            meas={L: (fz, (0.0, 0.1 + miss)), R: (0.0, NAN2)},
+            cop_ref={L: (0.0, 0.1), R: (0.0, -0.1)}, load_left=1.0,
+            contact={L: contact, R: False}, force={L: True, R: False},
+        )  # fmt: skip
+    return st.rot[L][0]
+
+
+def test_foot_on_tilted_support_keeps_the_tilt_it_found():
+    # eq. (A2): d(dphi)/dt = K (T_meas - T_des) - dphi / tau; a constant error dT settles
+    # at K tau dT. The paper's law (K_T 0.002, tau 0.2 s): 0.002 * 0.2 * 30 = 0.012 rad
+    # (0.7 deg). Held (K_T,s 0.006, tau_s 2 s): 0.36 rad, clamped at the admittance's
+    # 0.15 rad; after 0.3 s it has turned 0.006 * 30 * 2 (1 - e^-0.15) = 0.0501 rad, where
+    # the paper's has nearly settled at 0.012 (1 - e^-1.5) = 0.00932
+    cfg = ControlConfig()
+    paper = Stabilizer(cfg, 600.0 / 9.81, 0.001)
+    conform = Stabilizer(cfg, 600.0 / 9.81, 0.001, conform=CONFORM)
+    assert _roll_under_side_load(paper, 300) == pytest.approx(0.00932, rel=2e-3)
+    assert _roll_under_side_load(conform, 300) == pytest.approx(0.0501, rel=2e-3)
+    assert conform.state.hold_left_roll == 1.0 and conform.state.hold_left_pitch == 0.0
+    assert _roll_under_side_load(paper, 5000) == pytest.approx(0.012, rel=1e-3)
+    assert _roll_under_side_load(conform, 5000) == pytest.approx(cfg.max_foot_rotation)
+
+
+def test_small_cop_errors_and_light_feet_keep_the_papers_law():
+    # (A1): a CoP 1.5 cm off (under e_c = 2 cm), or 5 cm off on a foot carrying 150 N
+    # (under 0.3 of 600 N), is not held: the rotations are the paper's, bit for bit
+    for kwargs in ({"miss": 0.015}, {"fz": 150.0}):
+        paper = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001)
+        conform = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=CONFORM)
+        assert _roll_under_side_load(conform, 500, **kwargs) == _roll_under_side_load(
+            paper, 500, **kwargs
+        )
+        assert conform.state.hold_left_roll == 0.0
+
+
+def test_held_foot_returns_to_flat_off_the_ground():
+    # a held axis stays held while the foot is loaded, even once its CoP is back within e_c;
+    # off the ground the hold ends and the paper's tau brings the tilt back
+    st = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=CONFORM)
+    first = _roll_under_side_load(st, 300)
+    held = _roll_under_side_load(st, 100, miss=0.0)
+    assert held == pytest.approx(first * (1.0 - 0.001 / 2.0) ** 100, rel=1e-9)
+    assert st.state.hold_left_roll == 1.0
+    after = _roll_under_side_load(st, 200, contact=False)
+    assert st.state.hold_left_roll == 0.0
+    assert after == pytest.approx(held * (1.0 - 0.001 / 0.2) ** 200, rel=1e-9)

@@ -24,6 +24,23 @@ The ideal pattern is modified in three steps every control cycle:
        d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau
 
    with separate gains about x (roll, ``torque_gain_roll``) and y (pitch, ``torque_gain``).
+   Beyond the paper (``events.ankle_conform``, the event-based modes): an axis of a foot
+   whose CoP misses its reference by more than ``e_c`` (``events.conform_cop_error``) while
+   it stands alone (its planned load share ``lambda_i`` at least ``s_c``,
+   ``events.conform_share``) and carries at least ``lambda_c m g`` (``events.conform_load``)
+   is *held* until the foot leaves the ground: it returns with ``tau_s`` (``events.conform_tau``) instead of
+   ``tau``, and about x turns with ``K_T,s`` (``events.conform_gain_roll``)::
+
+       held:  |T_meas - T_des| > e_c F_z,  lambda_i >= s_c,  F_z >= lambda_c m g  (A1)
+       d(dphi)/dt = K_T,s (T_meas - T_des) - dphi / tau_s     while held        (A2)
+
+   so a sole on tilted support (a tile's edge under one side) keeps the tilt that brings
+   its CoP to the reference: with the paper's ``tau`` the steady rotation is
+   ``K_T tau dT``, 0.7 deg for a 30 N m moment error about x, and a foot across a 1 cm step
+   stays on its edge. In double support the load moves between the feet and the CoPs run
+   centimetres off their references on flat ground too: a foot held there rolls the robot
+   by 2 deg (measured), so only a single stance foot is held; on flat ground the law is
+   then the paper's.
    Each foot's reference CoP is first clipped into its sole less a margin
    (``cop_back``/``cop_front``/``cop_side``): in the first and the last double support one
    end of the ZMP ramp lies between the feet, and a CoP the sole cannot produce would only
@@ -195,6 +212,11 @@ class _Gains(NamedTuple):
     swing_release: float
     weight: float
     dt: float
+    stance_tau: float
+    stance_gain_roll: float
+    conform_error: float
+    conform_load: float
+    conform_share: float
 
 
 class _State(NamedTuple):
@@ -210,6 +232,10 @@ class _State(NamedTuple):
     dz_swing_right: float
     share_left: float
     share_right: float
+    hold_left_roll: float
+    hold_left_pitch: float
+    hold_right_roll: float
+    hold_right_pitch: float
 
 
 _Record = TypeVar("_Record", Inclination, FootTask)
@@ -222,23 +248,37 @@ def _plain(record: _Record) -> _Record:
 
 
 @jit
-def _admittance(g: tuple[float, ...], r_x: float, r_y: float, foot: FootTask, d_moment: XY) -> XY:
-    """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded."""
+def _admittance(
+    g: tuple[float, ...], r_x: float, r_y: float, hold_x: float, hold_y: float,
+    foot: FootTask, d_moment: XY,
+) -> tuple[float, float, float, float]:
+    """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded; an axis
+    held by eq. (A1) (``hold_* = 1``) integrates with ``tau_s`` (and ``K_T,s`` about x)."""
     (_, _, torque_gain, torque_gain_roll, torque_tau, max_rotation, cop_back, cop_front,
-     cop_side, _, _, _, _, _, _, _, _, weight, dt) = g  # fmt: skip
+     cop_side, _, _, _, _, _, _, _, _, weight, dt, stance_tau, stance_gain_roll,
+     conform_error, conform_load, conform_share) = g  # fmt: skip
     force_controlled, contact, share, ground_xy, cop_ref, fz, cop = foot
-    decay = dt / torque_tau
-    r_x -= r_x * decay
-    r_y -= r_y * decay
+    err_x = err_y = 0.0
     if force_controlled and contact:
         ref = _clip_cop(cop_ref, ground_xy, cop_back, cop_front, cop_side)
         des_x, des_y = desired_foot_moment(share, d_moment, ref, ground_xy, weight)
         meas_x, meas_y = measured_foot_moment(fz, cop, ground_xy)
-        # roll about x: a moment +x on the foot yields +x rotation, likewise y.
-        r_x += torque_gain_roll * (meas_x - des_x) * dt
-        r_y += torque_gain * (meas_y - des_y) * dt
+        err_x, err_y = meas_x - des_x, meas_y - des_y
+        # (A1): a loaded foot whose CoP misses its reference by e_c holds that axis
+        if share >= conform_share and fz >= conform_load * weight:
+            if abs(err_x) > conform_error * fz:
+                hold_x = 1.0
+            if abs(err_y) > conform_error * fz:
+                hold_y = 1.0
+    else:
+        hold_x = hold_y = 0.0
+    r_x -= r_x * (dt / (stance_tau if hold_x > 0.0 else torque_tau))
+    r_y -= r_y * (dt / (stance_tau if hold_y > 0.0 else torque_tau))
+    # roll about x: a moment +x on the foot yields +x rotation, likewise y.
+    r_x += (stance_gain_roll if hold_x > 0.0 else torque_gain_roll) * err_x * dt
+    r_y += torque_gain * err_y * dt
     lim = max_rotation
-    return min(max(r_x, -lim), lim), min(max(r_y, -lim), lim)
+    return min(max(r_x, -lim), lim), min(max(r_y, -lim), lim), hold_x, hold_y
 
 
 @jit
@@ -248,7 +288,7 @@ def _force_difference(
     """``d(dz)/dt = K_F (dF_des - dF_meas) - dz / tau`` in double support, bounded in
     speed and size, with the touchdown's minimum lowering speed."""
     (_, _, _, _, _, _, _, _, _, force_gain, force_tau, max_dz_rate, max_dz, touchdown_force,
-     touchdown_speed, _, _, weight, dt) = g  # fmt: skip
+     touchdown_speed, _, _, weight, dt, _, _, _, _, _) = g  # fmt: skip
     dz -= dz * (dt / force_tau)
     # in double support the normal-force difference is controlled whether or not a foot
     # is sensed on the ground yet: an unloaded foot that should carry load is lowered
@@ -280,7 +320,7 @@ def _swing_lift(g: tuple[float, ...], z: float, foot: FootTask, both: bool) -> f
     lift is released (within ``swing_release`` s) and the force-difference law takes over.
     """
     (_, _, _, _, _, _, _, _, _, _, force_tau, _, max_dz, _, _, swing_gain, swing_release, _,
-     dt) = g  # fmt: skip
+     dt, _, _, _, _, _) = g  # fmt: skip
     release = dt / (swing_release if both else force_tau)
     z = z * (1.0 - release)
     if not foot[0] and foot[1]:
@@ -295,15 +335,15 @@ def _step(
 ) -> tuple[tuple[float, ...], tuple[float, float, float, float, float, float]]:
     """One control cycle (the three steps of the module docstring): the new state (as
     :class:`_State`) and the offsets ``(roll, pitch, dz)`` left, then right."""
-    rl_x, rl_y, rr_x, rr_y, dz, sw_l, sw_r, share_l, share_r = state
+    rl_x, rl_y, rr_x, rr_y, dz, sw_l, sw_r, share_l, share_r, hl_x, hl_y, hr_x, hr_y = state
     d_moment = _inclination_moment(inc, g[0], g[1])
-    rl_x, rl_y = _admittance(g, rl_x, rl_y, left, d_moment)
-    rr_x, rr_y = _admittance(g, rr_x, rr_y, right, d_moment)
+    rl_x, rl_y, hl_x, hl_y = _admittance(g, rl_x, rl_y, hl_x, hl_y, left, d_moment)
+    rr_x, rr_y, hr_x, hr_y = _admittance(g, rr_x, rr_y, hr_x, hr_y, right, d_moment)
     both = left[0] and right[0]
     dz = _force_difference(g, dz, left, right, (share_l, share_r))
     sw_l = _swing_lift(g, sw_l, left, both)
     sw_r = _swing_lift(g, sw_r, right, both)
-    new = (rl_x, rl_y, rr_x, rr_y, dz, sw_l, sw_r, left[2], right[2])
+    new = (rl_x, rl_y, rr_x, rr_y, dz, sw_l, sw_r, left[2], right[2], hl_x, hl_y, hr_x, hr_y)
     return new, (rl_x, rl_y, -0.5 * dz + sw_l, rr_x, rr_y, 0.5 * dz + sw_r)
 
 
@@ -315,10 +355,13 @@ class Stabilizer:
         total_mass: the robot's mass [kg] (the desired total normal force is its weight).
         dt: the control cycle [s].
         swing_yield: whether a position-controlled swing foot yields to an early touch.
+        conform: ``(tau_s, K_T,s, e_c, lambda_c, s_c)`` of eqs. (A1, A2) (beyond the paper);
+            ``None``: the paper's law for every foot.
     """
 
     def __init__(
-        self, cfg: ControlConfig, total_mass: float, dt: float, *, swing_yield: bool = True
+        self, cfg: ControlConfig, total_mass: float, dt: float, *, swing_yield: bool = True,
+        conform: tuple[float, float, float, float, float] | None = None,
     ) -> None:
         self.cfg = cfg
         self.swing_gain = cfg.swing_force_gain if swing_yield else 0.0
@@ -330,15 +373,17 @@ class Stabilizer:
             cfg.max_foot_rotation, cfg.cop_back, cfg.cop_front, cfg.cop_side, cfg.force_gain,
             cfg.force_tau, cfg.max_foot_dz_rate, cfg.max_foot_dz, cfg.touchdown_force,
             cfg.touchdown_speed, self.swing_gain, cfg.swing_release, self.weight, dt,
+            *(conform if conform is not None
+              else (cfg.torque_tau, cfg.torque_gain_roll, math.inf, math.inf, math.inf)),
         )  # fmt: skip
         self._gains = tuple(float(v) for v in gains)
-        self._state: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5)
+        self._state: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.0)
 
     @property
     def state(self) -> _State:
         """The admittance's foot rotations [rad], the double support's force-difference
-        offset (``+dz`` lowers the left foot) [m], the early-touch lifts [m] and the last
-        cycle's load shares."""
+        offset (``+dz`` lowers the left foot) [m], the early-touch lifts [m], the last
+        cycle's load shares and which axes eq. (A1) holds (1.0: held)."""
         return _State(*self._state)
 
     @property

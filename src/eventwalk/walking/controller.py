@@ -141,11 +141,15 @@ class WalkingController:
         self.contacts = ContactDetector(cfg.events)
         # the swing foot's yield on an early touch is an early-contact response: not in
         # the clock-timed ``normal`` mode, whose swing foot is purely position controlled
+        ev = cfg.events
         self.stabilizer = Stabilizer(
             cfg.control, float(self.estimator.model.body_mass.sum()), self.dt,
             swing_yield=cfg.impact_enabled,
-        )  # fmt: skip
-        ev = cfg.events
+            conform=(
+                ev.conform_tau, ev.conform_gain_roll, ev.conform_cop_error, ev.conform_load,
+                ev.conform_share,
+            ) if ev.ankle_conform and cfg.impact_enabled else None,
+        )  # fmt: skip  (beyond the paper: a foot on tilted support keeps its tilt, A1-A2)
         self.foot_support = (
             FootSupportEstimator(ev, p, self.stabilizer.weight, self.dt)
             if ev.partial_foothold and cfg.impact_enabled else None
