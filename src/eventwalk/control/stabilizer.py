@@ -27,9 +27,10 @@ The ideal pattern is modified in three steps every control cycle:
    Beyond the paper (``events.ankle_conform``, the event-based modes): an axis of a foot
    whose CoP misses its reference by more than ``e_c`` (``events.conform_cop_error``) while
    it stands alone (its planned load share ``lambda_i`` at least ``s_c``,
-   ``events.conform_share``) and carries at least ``lambda_c m g`` (``events.conform_load``)
-   is *held* until the foot leaves the ground: it returns with ``tau_s`` (``events.conform_tau``) instead of
-   ``tau``, and about x turns with ``K_T,s`` (``events.conform_gain_roll``)::
+   ``events.conform_share``) and carries at least ``lambda_c m g``
+   (``events.conform_load``) is *held* until the foot leaves the ground: it returns with
+   ``tau_s`` (``events.conform_tau``) instead of ``tau``, and about x turns with ``K_T,s``
+   (``events.conform_gain_roll``)::
 
        held:  |T_meas - T_des| > e_c F_z,  lambda_i >= s_c,  F_z >= lambda_c m g  (A1)
        d(dphi)/dt = K_T,s (T_meas - T_des) - dphi / tau_s     while held        (A2)
@@ -39,8 +40,8 @@ The ideal pattern is modified in three steps every control cycle:
    ``K_T tau dT``, 0.7 deg for a 30 N m moment error about x, and a foot across a 1 cm step
    stays on its edge. In double support the load moves between the feet and the CoPs run
    centimetres off their references on flat ground too: a foot held there rolls the robot
-   by 2 deg (measured), so only a single stance foot is held; on flat ground the law is
-   then the paper's.
+   by 2 deg (measured), so only a single stance foot is held (on flat ground ``impact``
+   then walks bit-identical to the paper's law, ``impact+glide`` within 0.05 mm of ZMP RMS).
    Each foot's reference CoP is first clipped into its sole less a margin
    (``cop_back``/``cop_front``/``cop_side``): in the first and the last double support one
    end of the ZMP ramp lies between the feet, and a CoP the sole cannot produce would only
@@ -377,7 +378,9 @@ class Stabilizer:
               else (cfg.torque_tau, cfg.torque_gain_roll, math.inf, math.inf, math.inf)),
         )  # fmt: skip
         self._gains = tuple(float(v) for v in gains)
-        self._state: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.0)
+        self._state: tuple[float, ...] = (
+            0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.0,
+        )  # fmt: skip
 
     @property
     def state(self) -> _State:
