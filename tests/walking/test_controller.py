@@ -184,3 +184,43 @@ def test_an_early_touchdown_starts_the_impact_phase() -> None:
     assert {tel.phase for tel in tels if tel.t > t_touch + 0.01} == {PhaseName.IMPACT}
     (event,) = [e for e in ctl.events if e.step == step]
     assert event.kind == "early"
+
+
+def _side_loaded_stream(ctl: WalkingController, t_end: float) -> float:
+    """The first SSP's stance foot carries the weight with its CoP 5 cm outwards (a sole
+    across a tile's edge, only its outer part supported): its admittance roll at t_end."""
+    weight = ctl.stabilizer.weight
+    _, _, q0 = ctl.initial_pose()
+    tl = ctl.pattern.timeline
+    _, swing, _, _ = first_ssp(ctl)
+    stance = swing.other
+    out = 0.05 if stance is Side.LEFT else -0.05
+    for i in range(int(round(t_end / DT))):
+        t = i * DT
+        seg = tl.segment_at(t)
+        rec = record(t, q0, planned_load(seg, weight))
+        if seg.kind == "SSP":  # tau_x = y_cop * f_z about the sensor: the CoP moved out
+            ft = Wrench(np.array([0.0, 0.0, weight]), np.array([out * weight, 0.0, 0.0]))
+            rec = rec._replace(**{"ft_left" if stance is Side.LEFT else "ft_right": ft})
+        ctl.step(rec)
+    return abs(ctl.stabilizer.rot[stance][0])
+
+
+@pytest.mark.parametrize("mode", ["normal", "impact+glide"])
+def test_a_side_loaded_stance_foot_keeps_its_tilt_in_the_event_modes(mode: str) -> None:
+    # eqs. (A1, A2) of control/stabilizer.py: held in the event-based modes only; the
+    # paper's law (switch off, or the clock-timed mode) settles at K_T tau dT
+    _, _, t0, t1 = first_ssp(controller(mode))
+    t_end = t0 + 0.6 * (t1 - t0)
+
+    def roll(conform: bool) -> float:
+        ev = dataclasses.replace(RunConfig().events, ankle_conform=conform)
+        cfg = RunConfig(mode=mode, gait=GAIT, events=ev)
+        return _side_loaded_stream(WalkingController(cfg), t_end)
+
+    on, off = roll(True), roll(False)
+    assert off > 0.0
+    if mode == "normal":
+        assert on == off
+    else:
+        assert on > 2.0 * off
