@@ -33,22 +33,24 @@ def test_paper_config_turns_switches_off() -> None:
 
 
 def test_the_switches_of_issue_9_are_listed() -> None:
-    assert set(BEYOND_PAPER) == {"events.capture_step", "events.stub_relift",
-                                 "events.edge_hold", "events.partial_foothold",
-                                 "events.glide_deadband"}
+    on_by_default = {"events.capture_step", "events.stub_relift", "events.ankle_conform",
+                     "events.edge_hold"}
+    assert set(BEYOND_PAPER) == on_by_default | {"events.partial_foothold",
+                                                 "events.glide_deadband"}
     assert set(EXPERIMENTAL) <= set(BEYOND_PAPER)
-    # the capture step, the stub response and the edge hold are on by default, the other two
-    # experimental
-    assert set(BEYOND_PAPER) - set(EXPERIMENTAL) == {"events.capture_step", "events.stub_relift"}
-    assert RunConfig().events.capture_step is True and RunConfig().events.stub_relift is True
-    assert RunConfig().events.edge_hold is False  # experimental: not measured on main yet
+    # the capture step, the stub response, the ankle conform and the edge hold are on by
+    # default, the other two experimental
+    assert set(BEYOND_PAPER) - set(EXPERIMENTAL) == on_by_default
+    ev = RunConfig().events
+    assert ev.capture_step and ev.stub_relift and ev.ankle_conform and ev.edge_hold
+    assert not ev.partial_foothold and not ev.glide_deadband
     paper = paper_config(RunConfig()).events
-    assert paper.capture_step is False and paper.stub_relift is False
-    assert paper.edge_hold is False
+    assert not (paper.capture_step or paper.stub_relift or paper.ankle_conform
+                or paper.edge_hold)
     assert paper_config(RunConfig()) != RunConfig()
     # a switch turned on in a config file is off again with --paper
-    for name in ("capture_step", "stub_relift", "edge_hold", "partial_foothold",
-                 "glide_deadband"):
+    for name in ("capture_step", "stub_relift", "ankle_conform", "edge_hold",
+                 "partial_foothold", "glide_deadband"):
         on = RunConfig().replace(events=dataclasses.replace(RunConfig().events, **{name: True}))
         assert getattr(paper_config(on).events, name) is False
 

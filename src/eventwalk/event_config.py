@@ -145,15 +145,13 @@ class EventConfig:
     capture_replan: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
     """Foothold motion after which the CoG is replanned [m]."""
 
-    edge_hold: bool = False
+    edge_hold: bool = True
     """Beyond the paper: a foot that touched down early and, in the DSP that follows, cannot
     bring its CoP back to its reference (its rear is over an edge, e.g. a step up under the
     mid-foot) gets the ZMP planned on it kept on its supported front part, and the DSP is
     extended so that the CoG gets over that part before the rear foot lifts (eqs. E1-E3,
-    phases/edge_hold.py); event-based modes only. Off by default
-    (``eventwalk.paper.EXPERIMENTAL``): measured on the tree before the capture step's
-    C4/C5 triggers (step-up 25 -> 29, stairs-up 13 -> 16, split 20 -> 22 of 40 at seed 0, no
-    family lost), not yet on today's default controller."""
+    phases/edge_hold.py); event-based modes only. On by default since it was measured with
+    the ankle conform on the whole benchmark at seeds 0 and 1 (docs/results.md)."""
     hold_cop_error: Annotated[float, Range(0.005, 0.1, "m")] = 0.03
     """CoP ahead of its reference by which the foot taking the load counts as resting on its
     front part only [m] (eq. E1)."""

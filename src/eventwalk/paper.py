@@ -6,15 +6,16 @@ field name. :func:`paper_config` turns them all off: the ``--paper`` flag of ``w
 ``sweep`` and ``bench``.
 
 The switches (issue 9, part 2; docs/robustness.md): on by default ``events.capture_step``
-(footholds follow the measured DCM) and ``events.stub_relift`` (a stubbed swing foot lifted
-over what it touched); experimental and off by default until the benchmark shows them
-better than the paper on today's controller: ``events.edge_hold`` (after an early
-touchdown on the front of a sole, the ZMP kept there and the DSP extended; measured only
-on an earlier tree), ``events.glide_deadband`` (the glide's foothold response weighted by
-the descent found) and ``events.partial_foothold`` (the ZMP kept on the part of a sole that
-carries load). The reproduction's own engineering
-choices (e.g. ``events.glide_lateral``, which applies the paper's own frontal-plane
-statement) are not on the list: they are part of the paper's controller here.
+(footholds follow the measured DCM), ``events.stub_relift`` (a stubbed swing foot lifted
+over what it touched), ``events.ankle_conform`` (a standing foot keeps the tilt its ankle
+admittance finds on tilted support) and ``events.edge_hold`` (after an early touchdown on
+the front of a sole, the ZMP kept there and the DSP extended); experimental and off by
+default until the benchmark shows them better than the paper on today's controller:
+``events.glide_deadband`` (the glide's foothold response weighted by the descent found)
+and ``events.partial_foothold`` (the ZMP kept on the part of a sole that carries load).
+The reproduction's own engineering choices (e.g. ``events.glide_lateral``, which applies
+the paper's own frontal-plane statement) are not on the list: they are part of the paper's
+controller here.
 ``eventwalk reproduce`` runs :func:`paper_config` of its base configuration.
 """
 
@@ -35,9 +36,7 @@ BEYOND_PAPER: tuple[str, ...] = (
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
 paper; each is a ``bool``, ``True`` by default unless it is in :data:`EXPERIMENTAL`."""
 
-EXPERIMENTAL: tuple[str, ...] = (
-    "events.partial_foothold", "events.glide_deadband", "events.edge_hold",
-)
+EXPERIMENTAL: tuple[str, ...] = ("events.partial_foothold", "events.glide_deadband")
 """Switches of :data:`BEYOND_PAPER` that are off by default: measured worse than the paper
 somewhere (docs/results.md); ``--paper`` still turns them off if a config file set them."""
 

@@ -17,7 +17,7 @@ DT = 0.001
 def make(paper: bool = False, mode: str = "impact+glide", min_rise: float = 0.0) -> PhaseMachine:
     # the walk here is on flat ground: the early touchdown finds no rise unless min_rise is 0
     return make_machine(mode, paper=paper, hold_min_rise=min_rise,
-                        edge_hold=True)  # experimental: off by default
+                        edge_hold=True)
 
 
 def segment(m: PhaseMachine, kind: str, step: int):
