@@ -118,8 +118,9 @@ def test_section_validate_methods_remain() -> None:
 
 def test_digest_of_the_defaults_is_unchanged() -> None:
     # the store keys runs by this digest: a default changed on purpose changes it (and the
-    # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper)
-    assert RunConfig().digest() == "2a17ec55a26e7599"
+    # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper;
+    # the ankle conform and the edge hold on by default changed it)
+    assert RunConfig().digest() == "697c07edb9b47465"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 
