@@ -119,8 +119,8 @@ def test_section_validate_methods_remain() -> None:
 def test_digest_of_the_defaults_is_unchanged() -> None:
     # the store keys runs by this digest: a default changed on purpose changes it (and the
     # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper;
-    # the ankle conform and the edge hold on by default changed it)
-    assert RunConfig().digest() == "697c07edb9b47465"
+    # the ankle conform, the edge hold and the glide from the estimated CoM changed it)
+    assert RunConfig().digest() == "a6c33e3e62f76f89"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

@@ -46,6 +46,12 @@ class EventConfig:
     but it leaves the foot behind the CoG in long glides (drops of 6-9 cm fall with 0.1 s);
     with the swing height feedback (``ControlConfig.swing_height_gain``) such short glides
     no longer occur on flat ground."""
+    glide_estimated_com: bool = True
+    """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): the glide's foothold rule,
+    eq. (8), takes the CoG as the controller estimates it (the command plus
+    ``PhaseFeedback.com_error``, eq. G1 of phases/glide.py) instead of the command alone: a
+    robot already behind its plan when the glide starts gets its foot where its CoM needs
+    it, not where the plan's CoG would. Event-based glide modes only."""
     glide_lateral: bool = True
     """Apply the orbital-energy foothold rule (eqs. 7-9) in the frontal plane too (the paper
     derives it in the sagittal plane, "equivalent for the frontal plane"): without it the

@@ -29,6 +29,7 @@ BEYOND_PAPER: tuple[str, ...] = (
     "events.capture_step",
     "events.stub_relift",
     "events.ankle_conform",
+    "events.glide_estimated_com",
     "events.edge_hold",
     "events.partial_foothold",
     "events.glide_deadband",

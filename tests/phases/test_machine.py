@@ -164,3 +164,38 @@ def test_a_contact_blip_during_lift_off_is_ignored() -> None:
     phases = run(m, 1, t1, t1 + 0.05, bounce=t0 + 0.05)  # inside the lift-off share
     assert "impact" not in phases
     assert {e.step: e for e in m.ctx.events}[1].kind == "nominal"
+
+
+def _glide_foothold_x(com_error: tuple[float, float] | None, **events: bool) -> float:
+    """The swing foothold x the glide commands 0.1 s into a glide of step 1, with the
+    controller's ``com_error`` fed back every cycle."""
+    from eventwalk.phases.base import NO_FEEDBACK
+
+    m = make("impact+glide", paper=False, **events)
+    t0, t1 = ssp_window(m, 1)
+    swing = m.pattern.footsteps[1].side
+    fb = NO_FEEDBACK._replace(com_error=com_error)
+    t, cmd = 0.0, None
+    while t < t1 + 0.1:  # the swing foot of step 1 never touches: a glide from t1
+        contact = {"l": True, "r": True}
+        seg = m.pattern.timeline.segment_at(t)
+        if seg.kind == "SSP" and seg.step != 1 and seg.swing is not None:
+            contact[seg.swing] = False
+        if t >= t0:
+            contact[swing] = False
+        cmd = m.update(t, contact, fb)
+        t = round(t + DT, 9)
+    assert cmd is not None and cmd.phase == "glide"
+    return float(cmd.foot(swing)[0])
+
+
+def test_the_glide_foothold_follows_the_estimated_com() -> None:
+    # eq. (G1): the glide's eq. (8) takes the CoG as estimated, the command plus the
+    # controller's com_error; eq. (8) is affine in the CoG position with slope 1 (x_foot -
+    # x_cog is set by the orbital energy), so a CoM 5 cm behind the command moves the
+    # foothold 5 cm back; with the switch off (the paper's rule) the error is ignored
+    on = _glide_foothold_x((-0.05, 0.0), glide_estimated_com=True)
+    nominal = _glide_foothold_x(None, glide_estimated_com=True)
+    off = _glide_foothold_x((-0.05, 0.0), glide_estimated_com=False)
+    assert off == nominal
+    assert on - nominal == pytest.approx(-0.05, abs=1e-9)

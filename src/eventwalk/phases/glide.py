@@ -19,7 +19,14 @@ seeking a firm contact:
   rest at the end of its swing, gets no velocity step (off by default). Beyond the paper,
   ``EventConfig.glide_deadband`` weights it by the foot's descent so far
   (:mod:`~eventwalk.planning.deadband`, eqs. D1-D2): a centimetre of height error moves
-  no foothold.
+  no foothold. And beyond the paper (``EventConfig.glide_estimated_com``, on by default)
+  the CoG position it takes is the estimated one::
+
+      x_cog = x_cmd + (c_est - c_cmd)                                           (G1)
+
+  (``PhaseFeedback.com_error``; the velocity and acceleration stay the command's): a robot
+  that lags its plan when the glide starts (its body pitched back after a step up) gets the
+  foot under its CoM, not under the plan's CoG, which runs away from it.
 
 On contact: the foot's position (with the force control's lowering) becomes the foothold
 and every later foothold is planned at its height; the DSP is shortened (eq. 3, the later
@@ -149,11 +156,13 @@ class Glide(Phase):
         # EventConfig.glide_lateral)
         # the descent so far (the feedback's offset is this glide's once it has run a cycle)
         descent = -ctx.feedback.swing_offset[st.swing] if st.glide_s > dt else 0.0
+        # beyond the paper, eq. (G1): the CoG of eq. (8) as estimated, x_cmd + (c_est - c_cmd)
+        err = ctx.feedback.com_error if cfg.events.glide_estimated_com else None
         for i in (0, 1) if cfg.events.glide_lateral else (0,):
             out = glide_foothold(
                 st.refs[i],
                 float(st.foot_planned[i]),
-                float(st.cog_pos[i]),
+                float(st.cog_pos[i]) + (err[i] if err is not None else 0.0),
                 float(st.cog_vel[i]),
                 float(st.cog_acc[i]),
                 cfg.events.energy_k,
