@@ -49,7 +49,7 @@ class EventConfig:
     glide_estimated_com: bool = True
     """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): the glide's foothold rule,
     eq. (8), takes the CoG as the controller estimates it (the command plus
-    ``PhaseFeedback.com_error``, eq. G1 of phases/glide.py) instead of the command alone: a
+    ``PhaseFeedback.com_error``, eq. 8a of phases/glide.py) instead of the command alone: a
     robot already behind its plan when the glide starts gets its foot where its CoM needs
     it, not where the plan's CoG would. Event-based glide modes only."""
     glide_lateral: bool = True

@@ -38,7 +38,11 @@ def test_on_flat_ground_its_figures_are_impact_glides() -> None:
     roll to 0.001 deg, the steps' events in kind and to 2 ms in time (measured: equal)."""
     res = {}
     for mode in ("impact+glide", "impact+glide+height"):
-        result, _ = run_walk(RunConfig(mode=mode, gait=SHORT), flat(), keep_log=True)
+        # the height mode's glide takes eq. (8) from the command (glide_estimated_com is
+        # impact+glide's, phases/glide.py eq. 8a): compare it with that rule
+        cfg = RunConfig(mode=mode, gait=SHORT)
+        cfg = cfg.replace(events=dataclasses.replace(cfg.events, glide_estimated_com=False))
+        result, _ = run_walk(cfg, flat(), keep_log=True)
         res[mode] = result.to_dict()
     a, b = res["impact+glide"], res["impact+glide+height"]
     assert not a["fell"] and not b["fell"] and not a["joint_limit"] and not b["joint_limit"]

@@ -190,7 +190,7 @@ def _glide_foothold_x(com_error: tuple[float, float] | None, **events: bool) -> 
 
 
 def test_the_glide_foothold_follows_the_estimated_com() -> None:
-    # eq. (G1): the glide's eq. (8) takes the CoG as estimated, the command plus the
+    # eq. (8a): the glide's eq. (8) takes the CoG as estimated, the command plus the
     # controller's com_error; eq. (8) is affine in the CoG position with slope 1 (x_foot -
     # x_cog is set by the orbital energy), so a CoM 5 cm behind the command moves the
     # foothold 5 cm back; with the switch off (the paper's rule) the error is ignored

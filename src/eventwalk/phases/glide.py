@@ -22,7 +22,7 @@ seeking a firm contact:
   no foothold. And beyond the paper (``EventConfig.glide_estimated_com``, on by default)
   the CoG position it takes is the estimated one::
 
-      x_cog = x_cmd + (c_est - c_cmd)                                           (G1)
+      x_cog = x_cmd + (c_est - c_cmd)                                           (8a)
 
   (``PhaseFeedback.com_error``; the velocity and acceleration stay the command's): a robot
   that lags its plan when the glide starts (its body pitched back after a step up) gets the
@@ -82,6 +82,9 @@ LEAD = 2
 class Glide(Phase):
     name = PhaseName.GLIDE
     extends_step = True
+    estimated_com = True
+    """Whether eq. (8a) may act (``EventConfig.glide_estimated_com``); the height mode's
+    glide keeps the paper's eq. (8) (its figures are issue 10's)."""
 
     def __init__(self) -> None:
         self.state: GlideState | None = None
@@ -156,8 +159,9 @@ class Glide(Phase):
         # EventConfig.glide_lateral)
         # the descent so far (the feedback's offset is this glide's once it has run a cycle)
         descent = -ctx.feedback.swing_offset[st.swing] if st.glide_s > dt else 0.0
-        # beyond the paper, eq. (G1): the CoG of eq. (8) as estimated, x_cmd + (c_est - c_cmd)
-        err = ctx.feedback.com_error if cfg.events.glide_estimated_com else None
+        # beyond the paper, eq. (8a): the CoG of eq. (8) as estimated, x_cmd + (c_est - c_cmd)
+        use = cfg.events.glide_estimated_com and self.estimated_com
+        err = ctx.feedback.com_error if use else None
         for i in (0, 1) if cfg.events.glide_lateral else (0,):
             out = glide_foothold(
                 st.refs[i],

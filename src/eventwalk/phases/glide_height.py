@@ -39,6 +39,8 @@ from eventwalk.planning.pattern import PatternSample
 class HeightGlide(Glide):
     """The glide phase lowering the upper body (module doc)."""
 
+    estimated_com = False  # eq. (8) from the command, as measured for issue 10
+
     def __init__(self, height: HeightConfig) -> None:
         super().__init__()
         self.height = height
