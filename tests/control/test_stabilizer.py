@@ -7,6 +7,7 @@ import pytest
 from eventwalk.config import ControlConfig
 from eventwalk.control.stabilizer import (
     XY,
+    Conform,
     FootOffsets,
     FootTask,
     Inclination,
@@ -191,7 +192,7 @@ def test_early_touching_swing_foot_yields_only_with_the_impact_modes(swing_yield
 
 
 
-CONFORM = (2.0, 0.006, 0.02, 0.3, 0.95)
+CONFORM = Conform(tau=2.0, gain_roll=0.006, cop_error=0.02, load=0.3, share=0.95)
 """(tau_s, K_T,s, e_c, lambda_c, s_c) of eqs. (A1, A2): the defaults of EventConfig."""
 
 

@@ -213,11 +213,26 @@ class _Gains(NamedTuple):
     swing_release: float
     weight: float
     dt: float
-    stance_tau: float
-    stance_gain_roll: float
+    conform_tau: float
+    conform_gain_roll: float
     conform_error: float
     conform_load: float
     conform_share: float
+
+
+class Conform(NamedTuple):
+    """The constants of eqs. (A1, A2) (``EventConfig.conform_*``, beyond the paper)."""
+
+    tau: float
+    """``tau_s``: the return time constant of a held axis [s]."""
+    gain_roll: float
+    """``K_T,s``: the roll admittance of a held axis [rad / (N m s)]."""
+    cop_error: float
+    """``e_c``: the CoP error that holds an axis [m]."""
+    load: float
+    """``lambda_c``: the share of the weight the foot must carry."""
+    share: float
+    """``s_c``: the planned load share from which a foot stands alone."""
 
 
 class _State(NamedTuple):
@@ -256,7 +271,7 @@ def _admittance(
     """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded; an axis
     held by eq. (A1) (``hold_* = 1``) integrates with ``tau_s`` (and ``K_T,s`` about x)."""
     (_, _, torque_gain, torque_gain_roll, torque_tau, max_rotation, cop_back, cop_front,
-     cop_side, _, _, _, _, _, _, _, _, weight, dt, stance_tau, stance_gain_roll,
+     cop_side, _, _, _, _, _, _, _, _, weight, dt, conform_tau, conform_gain_roll,
      conform_error, conform_load, conform_share) = g  # fmt: skip
     force_controlled, contact, share, ground_xy, cop_ref, fz, cop = foot
     err_x = err_y = 0.0
@@ -273,10 +288,10 @@ def _admittance(
                 hold_y = 1.0
     else:
         hold_x = hold_y = 0.0
-    r_x -= r_x * (dt / (stance_tau if hold_x > 0.0 else torque_tau))
-    r_y -= r_y * (dt / (stance_tau if hold_y > 0.0 else torque_tau))
+    r_x -= r_x * (dt / (conform_tau if hold_x > 0.0 else torque_tau))
+    r_y -= r_y * (dt / (conform_tau if hold_y > 0.0 else torque_tau))
     # roll about x: a moment +x on the foot yields +x rotation, likewise y.
-    r_x += (stance_gain_roll if hold_x > 0.0 else torque_gain_roll) * err_x * dt
+    r_x += (conform_gain_roll if hold_x > 0.0 else torque_gain_roll) * err_x * dt
     r_y += torque_gain * err_y * dt
     lim = max_rotation
     return min(max(r_x, -lim), lim), min(max(r_y, -lim), lim), hold_x, hold_y
@@ -356,13 +371,13 @@ class Stabilizer:
         total_mass: the robot's mass [kg] (the desired total normal force is its weight).
         dt: the control cycle [s].
         swing_yield: whether a position-controlled swing foot yields to an early touch.
-        conform: ``(tau_s, K_T,s, e_c, lambda_c, s_c)`` of eqs. (A1, A2) (beyond the paper);
-            ``None``: the paper's law for every foot.
+        conform: the constants of eqs. (A1, A2) (beyond the paper); ``None``: the paper's
+            law for every foot.
     """
 
     def __init__(
         self, cfg: ControlConfig, total_mass: float, dt: float, *, swing_yield: bool = True,
-        conform: tuple[float, float, float, float, float] | None = None,
+        conform: Conform | None = None,
     ) -> None:
         self.cfg = cfg
         self.swing_gain = cfg.swing_force_gain if swing_yield else 0.0
@@ -374,8 +389,8 @@ class Stabilizer:
             cfg.max_foot_rotation, cfg.cop_back, cfg.cop_front, cfg.cop_side, cfg.force_gain,
             cfg.force_tau, cfg.max_foot_dz_rate, cfg.max_foot_dz, cfg.touchdown_force,
             cfg.touchdown_speed, self.swing_gain, cfg.swing_release, self.weight, dt,
-            *(conform if conform is not None
-              else (cfg.torque_tau, cfg.torque_gain_roll, math.inf, math.inf, math.inf)),
+            *(conform if conform is not None  # else no axis is ever held (e_c = inf)
+              else Conform(cfg.torque_tau, cfg.torque_gain_roll, math.inf, math.inf, math.inf)),
         )  # fmt: skip
         self._gains = tuple(float(v) for v in gains)
         self._state: tuple[float, ...] = (

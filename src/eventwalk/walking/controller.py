@@ -43,6 +43,7 @@ from eventwalk.control.estimation import Estimate, StateEstimator
 from eventwalk.control.foot_support import FootSupport, FootSupportEstimator
 from eventwalk.control.lumping import lump_three_mass
 from eventwalk.control.stabilizer import (
+    Conform,
     FootOffset,
     FootOffsets,
     Stabilizer,
@@ -145,7 +146,7 @@ class WalkingController:
         self.stabilizer = Stabilizer(
             cfg.control, float(self.estimator.model.body_mass.sum()), self.dt,
             swing_yield=cfg.impact_enabled,
-            conform=(
+            conform=Conform(
                 ev.conform_tau, ev.conform_gain_roll, ev.conform_cop_error, ev.conform_load,
                 ev.conform_share,
             ) if ev.ankle_conform and cfg.impact_enabled else None,
