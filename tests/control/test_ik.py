@@ -8,10 +8,10 @@ import math
 import mujoco
 import numpy as np
 import pytest
-from fk_fixture import forward_feet
+from fk_fixture import assert_model_feet, forward_feet
 
 from eventwalk.control import ik, leg_geometry
-from eventwalk.control.kinematics import matrix_to_quat, rot_x, rot_y, rot_z, rpy_to_matrix
+from eventwalk.control.kinematics import rot_x, rot_y, rot_z, rpy_to_matrix
 from eventwalk.robot.model import compile_model, standing_pose
 from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, RobotParams
 
@@ -171,17 +171,7 @@ def test_round_trip_through_the_mujoco_model() -> None:
         targets = forward_feet(q, bp, br)
         res = ik.solve(P, bp, br, *targets, q_upper=q)
         assert res.reachable and not res.limited
-        data.qpos[:3] = bp
-        data.qpos[3:7] = matrix_to_quat(br)
-        data.qpos[7:] = res.q
-        mujoco.mj_kinematics(model, data)
-        for side, (p_t, r_t) in (("l", targets[:2]), ("r", targets[2:])):
-            foot = data.body(f"{side}_foot")
-            np.testing.assert_allclose(foot.xpos, p_t, atol=1e-9)
-            np.testing.assert_allclose(foot.xmat.reshape(3, 3), r_t, atol=1e-9)
-            site = data.site(f"{side}_ft")
-            np.testing.assert_allclose(site.xpos, p_t - drop * r_t[:, 2], atol=1e-9)
-            np.testing.assert_allclose(site.xmat.reshape(3, 3), r_t, atol=1e-9)
+        assert_model_feet(model, data, res.q, bp, br, targets, drop)
         # the upper_body origin is the pelvis joint point
         np.testing.assert_allclose(data.body("pelvis").xpos, bp, atol=1e-12)
 

@@ -8,10 +8,10 @@ import math
 import mujoco
 import numpy as np
 import pytest
-from fk_fixture import forward_feet
+from fk_fixture import assert_model_feet, forward_feet
 
 from eventwalk.control import leg_fk
-from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
+from eventwalk.control.kinematics import rpy_to_matrix
 from eventwalk.robot.model import compile_model, standing_pose
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
 
@@ -29,17 +29,7 @@ def test_feet_and_frames_match_the_mujoco_model() -> None:
     for _ in range(100):
         q = rng.uniform(lo, hi)
         bp, br = rng.normal(size=3), rpy_to_matrix(*rng.uniform(-math.pi, math.pi, 3))
-        data.qpos[:3] = bp
-        data.qpos[3:7] = matrix_to_quat(br)
-        data.qpos[7:] = q
-        mujoco.mj_kinematics(model, data)
-        feet = forward_feet(q, bp, br)
-        for side, (p_a, r_a) in (("l", feet[:2]), ("r", feet[2:])):
-            foot = data.body(f"{side}_foot")
-            np.testing.assert_allclose(foot.xpos, p_a, atol=1e-9)
-            np.testing.assert_allclose(foot.xmat.reshape(3, 3), r_a, atol=1e-9)
-            site = data.site(f"{side}_ft")
-            np.testing.assert_allclose(site.xpos, p_a - drop * r_a[:, 2], atol=1e-9)
+        assert_model_feet(model, data, q, bp, br, forward_feet(q, bp, br), drop)
         # the intermediate frames agree with the model's bodies too
         rot_p, left, right = leg_fk.leg_frames(P, q, bp, br)
         np.testing.assert_allclose(data.body("pelvis").xmat.reshape(3, 3), rot_p, atol=1e-12)
