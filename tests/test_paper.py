@@ -34,15 +34,16 @@ def test_paper_config_turns_switches_off() -> None:
 
 def test_the_switches_of_issue_9_are_listed() -> None:
     on_by_default = {"events.capture_step", "events.stub_relift", "events.ankle_conform",
-                     "events.glide_estimated_com", "events.edge_hold"}
+                     "events.glide_estimated_com", "events.edge_hold", "events.heel_lift"}
     assert set(BEYOND_PAPER) == on_by_default | {"events.partial_foothold",
                                                  "events.glide_deadband"}
     assert set(EXPERIMENTAL) <= set(BEYOND_PAPER)
-    # the capture step, the stub response, the ankle conform and the edge hold are on by
-    # default, the other two experimental
+    # the capture step, the stub response, the ankle conform, the glide from the estimated
+    # CoM, the edge hold and the heel lift are on by default, the other two experimental
     assert set(BEYOND_PAPER) - set(EXPERIMENTAL) == on_by_default
     ev = RunConfig().events
     assert ev.capture_step and ev.stub_relift and ev.ankle_conform and ev.edge_hold
+    assert ev.glide_estimated_com and ev.heel_lift
     assert ev.glide_estimated_com
     assert not ev.partial_foothold and not ev.glide_deadband
     paper = paper_config(RunConfig()).events

@@ -172,6 +172,12 @@ class EventConfig:
     foot's foothold for the edge hold [m]."""
     hold_extend: Annotated[float, Range(0.0, 3.0)] = 1.0
     """The DSP is extended by this share of its planned duration [-] (eq. E3)."""
+    heel_lift: bool = True
+    """Beyond the paper: a leg that would stretch past its reach lifts its heel about the toe
+    joint instead of locking its knee (eq. H1 of control/toe_off.py): the swing foot in the
+    SSP, the rear foot in a DSP, the stance foot in a glide (a trailing foot below a body over
+    a higher foot, a stance foot whose CoG runs over its toe); event-based modes only (the
+    height mode has its own heel lift)."""
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` unless every field is in its range."""

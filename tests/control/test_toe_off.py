@@ -56,3 +56,36 @@ def test_a_trailing_foot_pitches_about_its_toe_and_keeps_the_ankle_in_range(side
         np.array(planned) + toe_point,
         atol=1e-9,
     )
+
+
+@pytest.mark.parametrize("side", [LEFT, RIGHT])
+def test_a_leg_out_of_reach_stands_on_its_toe_at_the_reach_eq_h1(side: Side) -> None:
+    # a foot 5 cm low, 25 cm behind a body 5 cm high: out of its leg's reach, the IK
+    # locks the knee at its limit; eq. (H1)'s toe-off brings the ankle to L_max exactly
+    toe_off = ToeOff(P)
+    left, right = feet(side, 0.25)
+    low = (left[0], left[1], left[2] - 0.05) if side is LEFT else left
+    low_r = right if side is LEFT else (right[0], right[1], right[2] - 0.05)
+    body = (BODY[0], BODY[1], BODY[2] + 0.05)
+    res = ik.solve(P, body, I9, low, I9, low_r, I9)
+    assert toe_off.needs_reach(res, side) and not toe_off.needs_reach(res, side.other)
+    ankle = low if side is LEFT else low_r
+    theta = toe_off.reach_pitch(side, body, ankle)
+    assert 0.0 < theta < 0.7
+    sx, sz = toe_off._shift(theta)
+    hip = np.array([body[0], body[1] + side.sign * HS, body[2] - P.pelvis_to_hip])
+    shifted = np.array(ankle) + np.array([sx, 0.0, sz])
+    assert np.linalg.norm(hip - shifted) == pytest.approx(toe_off.reach, abs=1e-5)
+    out = toe_off.solve(res, side, body, low, I9, low_r, I9, theta)
+    assert out.reachable and not out.limited
+    # the knee at the margin (near straight, 1e-5 m of length is 1e-3 rad of knee)
+    assert out.q[IDX[f"{side}_knee"]] == pytest.approx(toe_off.knee_min, abs=1e-3)
+    assert out.q[IDX[f"{side}_toe"]] == pytest.approx(-theta)
+
+
+def test_a_leg_within_reach_needs_no_reach_pitch() -> None:
+    left, right = feet(LEFT, 0.1)
+    toe_off = ToeOff(P)
+    res = ik.solve(P, BODY, I9, left, I9, right, I9)
+    assert not toe_off.needs_reach(res, LEFT)
+    assert toe_off.reach_pitch(LEFT, BODY, left) == 0.0

@@ -16,8 +16,11 @@ import pytest
 
 from eventwalk.config import GaitConfig, RunConfig
 from eventwalk.control.kinematics import matrix_to_quat, rpy_to_matrix
+from eventwalk.control.toe_off import ToeOff
+from eventwalk.phases.base import Command
 from eventwalk.planning.segment import Segment
 from eventwalk.records import CommandRecord, SensorRecord, Wrench
+from eventwalk.robot.params import JOINT_NAMES, RobotParams
 from eventwalk.types import GRAVITY, PhaseName, Side
 from eventwalk.walking.controller import WalkingController
 from eventwalk.walking.telemetry import Telemetry
@@ -224,3 +227,34 @@ def test_a_side_loaded_stance_foot_keeps_its_tilt_in_the_event_modes(mode: str) 
         assert on == off
     else:
         assert on > 2.0 * off
+
+
+def _rear_foot_out_of_reach(mode: str, heel_lift: bool) -> tuple[float, float, bool]:
+    """The leg IK of a DSP whose rear (left) foot is 5 cm below and 30 cm behind a high
+    body over the front foot: the left knee, the left toe and whether a joint was clipped."""
+    ev = dataclasses.replace(RunConfig().events, heel_lift=heel_lift)
+    ctl = WalkingController(RunConfig(mode=mode, gait=GAIT, events=ev))
+    cmd = Command(
+        PhaseName.DSP, 1, np.array([0.15, 0.0]), np.array([0.15, 0.0, 1.05]), np.zeros(3),
+        np.zeros(3), np.array([-0.15, 0.095, -0.05]), np.array([0.15, -0.095, 0.0]), 0.2,
+        True, True,
+    )  # fmt: skip
+    sol = ctl._solve_legs(cmd, ctl._leg_targets(cmd))
+    names = list(JOINT_NAMES)
+    return float(sol.q[names.index("l_knee")]), float(sol.q[names.index("l_toe")]), sol.limited
+
+
+@pytest.mark.parametrize("mode", ["normal", "impact", "impact+glide"])
+def test_a_rear_leg_out_of_reach_lifts_its_heel_in_the_event_modes(mode: str) -> None:
+    # eq. (H1) of control/toe_off.py (events.heel_lift): in a DSP the rear foot stands on
+    # its toe instead of locking its knee at the software limit; not in the paper's
+    # controller (switch off) nor in the clock-timed mode
+    knee_lo = RobotParams().software_range("l_knee")[0]
+    knee, toe, limited = _rear_foot_out_of_reach(mode, True)
+    off = _rear_foot_out_of_reach(mode, False)
+    assert off[2] and off[0] == pytest.approx(knee_lo) and off[1] == 0.0
+    if mode == "normal":
+        assert (knee, toe, limited) == off
+    else:
+        assert not limited and toe < -0.05
+        assert knee == pytest.approx(ToeOff(RobotParams()).knee_min, abs=1e-3)

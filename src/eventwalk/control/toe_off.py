@@ -11,6 +11,18 @@ returns to zero. Continuous in ``theta``. Rotating the foot about the toe axis p
 
 The ankle's deficit adds to ``theta`` each iteration (the leg changes little between
 solves).
+
+Beyond the paper (``events.heel_lift``, the event-based modes): the same rotation when a
+leg would stretch past its reach (:meth:`ToeOff.reach_pitch`). With the hip at ``h_p`` and
+the ankle target ``a``, the leg reaches at most ``L_max = L(knee_lo + REACH_KNEE_MARGIN)``
+(law of cosines, ``L(theta_k) = sqrt(l_1^2 + l_2^2 + 2 l_1 l_2 cos theta_k)``); the foot is
+pitched about its toe by the smallest ``theta`` with::
+
+    |h_p - (a + shift(theta))| = L_max                                             (H1)
+
+(a few Newton steps from ``theta = 0``; ``shift`` raises the ankle by about
+``toe_x theta``), so a trailing foot far behind a body over a higher foot, or a stance foot
+in a glide whose CoG runs over its toe, stands on its toe instead of locking its knee.
 """
 
 from __future__ import annotations
@@ -29,7 +41,12 @@ TOE_OFF_MARGIN = math.radians(3.0)
 TOE_OFF_MAX = math.radians(40.0)
 """Largest toe-off pitch (inside the toe joint's software range)."""
 TOE_OFF_ITERATIONS = 4
+REACH_KNEE_MARGIN = math.radians(2.0)
+"""Eq. (H1) keeps a leg's knee this far inside its software range (beyond the paper)."""
+REACH_ITERATIONS = 4
+"""Newton steps of eq. (H1)."""
 _ANKLE_PITCH = {s: JOINT_NAMES.index(f"{s}_ankle_pitch") for s in SIDES}
+_KNEE = {s: JOINT_NAMES.index(f"{s}_knee") for s in SIDES}
 _EYE = np.eye(3)
 
 Vec3 = tuple[float, float, float]
@@ -44,16 +61,61 @@ class ToeOff:
         """Solves at most (the ankle's deficit shrinks by about half per solve)."""
         self.ankle_min = params.software_range("r_ankle_pitch")[0] + TOE_OFF_MARGIN
         """The swing ankle's smallest pitch without toe-off [rad]."""
+        self.knee_min = max(params.software_range("r_knee")[0], 0.0) + REACH_KNEE_MARGIN
+        """The knee's smallest flexion eq. (H1) keeps [rad]."""
+        l1, l2 = params.thigh_length, params.shank_length
+        self.reach = math.sqrt(l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * math.cos(self.knee_min))
+        """``L_max`` of eq. (H1) [m]."""
 
     def needed(self, res: ik.IKResult, swing: Side) -> bool:
         """The swing foot's ankle would come closer to its limit than the margin."""
         return not float(res.q[_ANKLE_PITCH[swing]]) >= self.ankle_min
 
+    def needs_reach(self, res: ik.IKResult, side: Side) -> bool:
+        """The leg's knee would straighten further than eq. (H1) allows."""
+        return not float(res.q[_KNEE[side]]) >= self.knee_min
+
+    def _shift(self, theta: float) -> tuple[float, float]:
+        """The ankle's ``(x, z)`` shift by a toe-off of ``theta`` (module docstring)."""
+        p = self.params
+        toe_x = p.sole_length - p.heel_back - p.toe_length
+        h = p.ankle_height
+        c, s_ = math.cos(theta), math.sin(theta)
+        return toe_x * (1.0 - c) + h * s_, toe_x * s_ + h * (c - 1.0)
+
+    def reach_pitch(self, side: Side, body: Vec3, ankle: Vec3) -> float:
+        """Eq. (H1): the toe-off that brings ``ankle`` within the leg's reach of its hip (the
+        upper body level, the pelvis joints at zero), 0 if it is within reach."""
+        p = self.params
+        hy = 0.5 * p.hip_spacing * (1.0 if side is LEFT else -1.0)
+        dx0 = body[0] - ankle[0]
+        dy = body[1] + hy - ankle[1]
+        dz0 = body[2] - p.pelvis_to_hip - ankle[2]
+
+        def excess(theta: float) -> float:
+            sx, sz = self._shift(theta)
+            return math.sqrt((dx0 - sx) ** 2 + dy * dy + (dz0 - sz) ** 2) - self.reach
+
+        theta = 0.0
+        f = excess(theta)
+        if f <= 0.0:
+            return 0.0
+        for _ in range(REACH_ITERATIONS):
+            df = (excess(theta + 1e-4) - f) / 1e-4
+            if df >= 0.0:
+                break
+            theta = min(theta - f / df, TOE_OFF_MAX)
+            f = excess(theta)
+            if abs(f) < 1e-5 or theta >= TOE_OFF_MAX:
+                break
+        return theta
+
     def solve(
         self, res: ik.IKResult, swing: Side, body: Vec3, ankle_left: Vec3, rot_left: Rows9,
-        ankle_right: Vec3, rot_right: Rows9,
+        ankle_right: Vec3, rot_right: Rows9, theta0: float = 0.0,
     ) -> ik.IKResult:
-        """The leg IK of the same targets with the swing foot pitched about its toe."""
+        """The leg IK of the same targets with the swing foot pitched about its toe (at least
+        by ``theta0``, then by as much more as its ankle needs)."""
         p = self.params
         i = _ANKLE_PITCH[swing]
         lo = self.ankle_min
@@ -62,16 +124,23 @@ class ToeOff:
         rl, rr = np.array(rot_left).reshape(3, 3), np.array(rot_right).reshape(3, 3)
         toe_x = p.sole_length - p.heel_back - p.toe_length
         h = p.ankle_height
-        theta = 0.0
-        for _ in range(self.iterations):
-            theta = min(theta + lo - float(res.q[i]), TOE_OFF_MAX)
+        theta = min(theta0, TOE_OFF_MAX)
+
+        def pitched(theta: float) -> ik.IKResult:
             c, s_ = math.cos(theta), math.sin(theta)
             shift = np.array([toe_x * (1.0 - c) + h * s_, 0.0, toe_x * s_ + h * (c - 1.0)])
             pitch = rpy_to_matrix(0.0, theta, 0.0)
             if swing is LEFT:
-                res = ik.solve(p, body_a, _EYE, al + shift, rl @ pitch, ar, rr, toe_left=-theta)
-            else:
-                res = ik.solve(p, body_a, _EYE, al, rl, ar + shift, rr @ pitch, toe_right=-theta)
+                return ik.solve(p, body_a, _EYE, al + shift, rl @ pitch, ar, rr, toe_left=-theta)
+            return ik.solve(p, body_a, _EYE, al, rl, ar + shift, rr @ pitch, toe_right=-theta)
+
+        if theta > 0.0:
+            res = pitched(theta)
+        for _ in range(self.iterations):
+            if theta > 0.0 and (float(res.q[i]) >= lo - 1e-9 or theta >= TOE_OFF_MAX):
+                break  # (with theta0 = 0 the caller found the ankle short of its range)
+            theta = min(theta + lo - float(res.q[i]), TOE_OFF_MAX)
+            res = pitched(theta)
             if float(res.q[i]) >= lo - 1e-9 or theta >= TOE_OFF_MAX:
                 break
         return res

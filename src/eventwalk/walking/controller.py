@@ -161,6 +161,8 @@ class WalkingController:
         )  # beyond the paper: a foot resting on its front part in a DSP (phases/edge_hold.py)
         self._toe_off = ToeOff(p) if self.reach is None else ToeOff(p, HEEL_LIFT_ITERATIONS)
         self._knee_lo = p.software_range("l_knee")[0]
+        self._reach_lift = ev.heel_lift and cfg.impact_enabled and self.reach is None
+        """Beyond the paper: eq. (H1)'s heel lift (the height mode has its own)."""
         # the state carried from one cycle to the next (assigned in ``step`` only)
         self.com_correction: Vec3 = (0.0, 0.0, 0.0)
         self.joint_limit = False
@@ -349,23 +351,40 @@ class WalkingController:
             self.robot, x.body, EYE9, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
         )
         sw = cmd.swing
-        if sw is not None and cmd.phase == PhaseName.SSP and self._toe_off.needed(res, sw):
-            res = self._toe_off.solve(
-                res, sw, x.body, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
-            )
-        elif self.reach is not None:
-            res = self._heel_lift(cmd, res, x)
+        reach = self._reach_lift
+        if sw is not None and cmd.phase == PhaseName.SSP and (
+            self._toe_off.needed(res, sw) or reach and self._toe_off.needs_reach(res, sw)
+        ):
+            res = self._lift(res, sw, x, reach)
+        elif self.reach is not None or reach:
+            res = self._heel_lift(cmd, res, x, reach)
         return res
 
-    def _heel_lift(self, cmd: Command, res: ik.IKResult, x: LegTargets) -> ik.IKResult:
-        """impact+glide+height: the toe-off's IK for a supporting foot whose ankle runs out of
-        range (:func:`stages.heel_lift_foot`)."""
-        foot = heel_lift_foot(cmd)
-        if foot is None or not self._toe_off.needed(res, foot):
-            return res
+    def _lift(self, res: ik.IKResult, foot: Side, x: LegTargets, reach: bool) -> ik.IKResult:
+        """The toe-off's IK of ``foot``: by eq. (H1)'s pitch at least when ``reach``."""
+        theta0 = 0.0
+        if reach and self._toe_off.needs_reach(res, foot):
+            theta0 = self._toe_off.reach_pitch(
+                foot, x.body, x.ankle_left if foot is LEFT else x.ankle_right
+            )
+            if theta0 <= 0.0 and not self._toe_off.needed(res, foot):
+                return res
         return self._toe_off.solve(
-            res, foot, x.body, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
+            res, foot, x.body, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right, theta0
         )
+
+    def _heel_lift(
+        self, cmd: Command, res: ik.IKResult, x: LegTargets, reach: bool
+    ) -> ik.IKResult:
+        """The toe-off's IK for a supporting foot (:func:`stages.heel_lift_foot`) whose ankle
+        runs out of range (impact+glide+height) or, with ``reach`` (``events.heel_lift``),
+        whose leg runs out of reach (eq. H1)."""
+        foot = heel_lift_foot(cmd)
+        if foot is None:
+            return res
+        if self._toe_off.needed(res, foot) or reach and self._toe_off.needs_reach(res, foot):
+            return self._lift(res, foot, x, reach)
+        return res
 
     def _match_com(self, cmd: Command, body: Vec3, q: FloatArray) -> ComMatch:
         """The CoM correction ``c`` of the body position.
