@@ -33,6 +33,7 @@ import numpy as np
 
 from eventwalk.control import ik
 from eventwalk.control.kinematics import Rows9, rpy_to_matrix
+from eventwalk.planning.leg_reach import hip_ankle_distance
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
 from eventwalk.types import LEFT, SIDES, Side
 
@@ -63,8 +64,7 @@ class ToeOff:
         """The swing ankle's smallest pitch without toe-off [rad]."""
         self.knee_min = max(params.software_range("r_knee")[0], 0.0) + REACH_KNEE_MARGIN
         """The knee's smallest flexion eq. (H1) keeps [rad]."""
-        l1, l2 = params.thigh_length, params.shank_length
-        self.reach = math.sqrt(l1 * l1 + l2 * l2 + 2.0 * l1 * l2 * math.cos(self.knee_min))
+        self.reach = hip_ankle_distance(params, self.knee_min)
         """``L_max`` of eq. (H1) [m]."""
 
     def needed(self, res: ik.IKResult, swing: Side) -> bool:
@@ -87,7 +87,7 @@ class ToeOff:
         """Eq. (H1): the toe-off that brings ``ankle`` within the leg's reach of its hip (the
         upper body level, the pelvis joints at zero), 0 if it is within reach."""
         p = self.params
-        hy = 0.5 * p.hip_spacing * (1.0 if side is LEFT else -1.0)
+        hy = 0.5 * p.hip_spacing * side.sign
         dx0 = body[0] - ankle[0]
         dy = body[1] + hy - ankle[1]
         dz0 = body[2] - p.pelvis_to_hip - ankle[2]
@@ -122,13 +122,11 @@ class ToeOff:
         body_a = np.array(body)
         al, ar = np.array(ankle_left), np.array(ankle_right)
         rl, rr = np.array(rot_left).reshape(3, 3), np.array(rot_right).reshape(3, 3)
-        toe_x = p.sole_length - p.heel_back - p.toe_length
-        h = p.ankle_height
         theta = min(theta0, TOE_OFF_MAX)
 
         def pitched(theta: float) -> ik.IKResult:
-            c, s_ = math.cos(theta), math.sin(theta)
-            shift = np.array([toe_x * (1.0 - c) + h * s_, 0.0, toe_x * s_ + h * (c - 1.0)])
+            sx, sz = self._shift(theta)
+            shift = np.array([sx, 0.0, sz])
             pitch = rpy_to_matrix(0.0, theta, 0.0)
             if swing is LEFT:
                 return ik.solve(p, body_a, _EYE, al + shift, rl @ pitch, ar, rr, toe_left=-theta)

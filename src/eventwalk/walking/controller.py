@@ -351,19 +351,23 @@ class WalkingController:
             self.robot, x.body, EYE9, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right
         )
         sw = cmd.swing
-        reach = self._reach_lift
-        if sw is not None and cmd.phase == PhaseName.SSP and (
-            self._toe_off.needed(res, sw) or reach and self._toe_off.needs_reach(res, sw)
-        ):
-            res = self._lift(res, sw, x, reach)
-        elif self.reach is not None or reach:
-            res = self._heel_lift(cmd, res, x, reach)
+        if sw is not None and cmd.phase == PhaseName.SSP and self._lift_needed(res, sw):
+            res = self._lift(res, sw, x)
+        elif self.reach is not None or self._reach_lift:
+            res = self._heel_lift(cmd, res, x)
         return res
 
-    def _lift(self, res: ik.IKResult, foot: Side, x: LegTargets, reach: bool) -> ik.IKResult:
-        """The toe-off's IK of ``foot``: by eq. (H1)'s pitch at least when ``reach``."""
+    def _lift_needed(self, res: ik.IKResult, foot: Side) -> bool:
+        """``foot``'s ankle nears its limit, or (``events.heel_lift``) its leg its reach."""
+        return self._toe_off.needed(res, foot) or (
+            self._reach_lift and self._toe_off.needs_reach(res, foot)
+        )
+
+    def _lift(self, res: ik.IKResult, foot: Side, x: LegTargets) -> ik.IKResult:
+        """The toe-off's IK of ``foot``: by eq. (H1)'s pitch at least with
+        ``events.heel_lift``."""
         theta0 = 0.0
-        if reach and self._toe_off.needs_reach(res, foot):
+        if self._reach_lift and self._toe_off.needs_reach(res, foot):
             theta0 = self._toe_off.reach_pitch(
                 foot, x.body, x.ankle_left if foot is LEFT else x.ankle_right
             )
@@ -373,18 +377,14 @@ class WalkingController:
             res, foot, x.body, x.ankle_left, x.rot_left, x.ankle_right, x.rot_right, theta0
         )
 
-    def _heel_lift(
-        self, cmd: Command, res: ik.IKResult, x: LegTargets, reach: bool
-    ) -> ik.IKResult:
+    def _heel_lift(self, cmd: Command, res: ik.IKResult, x: LegTargets) -> ik.IKResult:
         """The toe-off's IK for a supporting foot (:func:`stages.heel_lift_foot`) whose ankle
-        runs out of range (impact+glide+height) or, with ``reach`` (``events.heel_lift``),
-        whose leg runs out of reach (eq. H1)."""
+        runs out of range or, with ``events.heel_lift``, whose leg runs out of reach
+        (eq. H1)."""
         foot = heel_lift_foot(cmd)
-        if foot is None:
+        if foot is None or not self._lift_needed(res, foot):
             return res
-        if self._toe_off.needed(res, foot) or reach and self._toe_off.needs_reach(res, foot):
-            return self._lift(res, foot, x, reach)
-        return res
+        return self._lift(res, foot, x)
 
     def _match_com(self, cmd: Command, body: Vec3, q: FloatArray) -> ComMatch:
         """The CoM correction ``c`` of the body position.
