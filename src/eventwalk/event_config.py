@@ -23,6 +23,12 @@ class EventConfig:
     lag-free swing would start a glide)."""
     contact_debounce: Annotated[int, Range(1, 50)] = 3
     """Consecutive cycles a contact must persist before it counts."""
+    ft_inertia: bool = False
+    """Beyond the paper, experimental (``eventwalk.paper.EXPERIMENTAL``, off by default): the
+    contact test takes the F/T normal force without the foot's own inertial force, from the
+    encoders and the IMU (eq. F1, control/foot_inertia.py), so a swing foot the servos
+    accelerate hard does not read as a touchdown. Event-based modes only. Measured worse
+    on the benchmark (docs/robustness.md section 9): the responses lean on those readings."""
     liftoff_ignore: Annotated[float, Range(0.0, 0.9)] = 0.3
     """Share of the SSP at its start during which contact is ignored (lift-off)."""
     safety_margin: Annotated[float, Range(0.0, 0.1, "m")] = 0.03

@@ -33,13 +33,16 @@ BEYOND_PAPER: tuple[str, ...] = (
     "events.glide_estimated_com",
     "events.edge_hold",
     "events.heel_lift",
+    "events.ft_inertia",
     "events.partial_foothold",
     "events.glide_deadband",
 )
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
 paper; each is a ``bool``, ``True`` by default unless it is in :data:`EXPERIMENTAL`."""
 
-EXPERIMENTAL: tuple[str, ...] = ("events.partial_foothold", "events.glide_deadband")
+EXPERIMENTAL: tuple[str, ...] = (
+    "events.partial_foothold", "events.glide_deadband", "events.ft_inertia",
+)
 """Switches of :data:`BEYOND_PAPER` that are off by default: measured worse than the paper
 somewhere (docs/results.md); ``--paper`` still turns them off if a config file set them."""
 

@@ -258,3 +258,15 @@ def test_a_rear_leg_out_of_reach_lifts_its_heel_in_the_event_modes(mode: str) ->
     else:
         assert not limited and toe < -0.05
         assert knee == pytest.approx(ToeOff(RobotParams()).knee_min, abs=1e-3)
+
+
+@pytest.mark.parametrize(("mode", "switch", "compensated"), [
+    ("impact+glide", True, True), ("impact", True, True), ("normal", True, False),
+    ("impact+glide", False, False),
+])  # fmt: skip
+def test_the_ft_inertia_switch_acts_in_the_event_modes_only(
+    mode: str, switch: bool, compensated: bool
+) -> None:
+    ev = dataclasses.replace(RunConfig().events, ft_inertia=switch)
+    ctl = WalkingController(RunConfig(mode=mode, gait=GAIT, events=ev))
+    assert (ctl.contacts.inertia is not None) is compensated

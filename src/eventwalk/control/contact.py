@@ -4,7 +4,8 @@ A foot is *touching* when its F/T normal force exceeds ``contact_force`` or one 
 areas (heel, toe) reports more than ``contact_touch``. The raw signal is debounced: a
 change of state counts only after it has persisted ``contact_debounce`` cycles, so the
 bounce of an impact does not toggle the state. It is the only way the controller learns
-where the ground is.
+where the ground is. With ``events.ft_inertia`` (beyond the paper) the normal force is
+first rid of the foot's own inertial force (eq. F1, :mod:`~eventwalk.control.foot_inertia`).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from eventwalk.config import EventConfig
+from eventwalk.control.foot_inertia import FootInertia
 from eventwalk.records import SensorRecord
 from eventwalk.types import LEFT, RIGHT, FloatArray, Side
 
@@ -55,17 +57,23 @@ class FootContact:
 
 
 class ContactDetector:
-    """Debounced contact state of both feet from a :class:`SensorRecord`."""
+    """Debounced contact state of both feet from a :class:`SensorRecord`; with ``inertia``
+    the F/T normal forces as the feet at rest would read them (eq. F1)."""
 
-    def __init__(self, cfg: EventConfig) -> None:
+    def __init__(self, cfg: EventConfig, inertia: FootInertia | None = None) -> None:
         self.left = FootContact(cfg)
         self.right = FootContact(cfg)
+        self.inertia = inertia
 
     def update(self, s: SensorRecord) -> Contact:
         hl, tl = _pair(s.sole_left)
         hr, tr = _pair(s.sole_right)
-        left = self.left.update(float(s.ft_left.force[2]), hl, tl)
-        right = self.right.update(float(s.ft_right.force[2]), hr, tr)
+        fl, fr = float(s.ft_left.force[2]), float(s.ft_right.force[2])
+        if self.inertia is not None:
+            dl, dr = self.inertia.update(s.q, s.imu_accel)
+            fl, fr = fl + dl, fr + dr
+        left = self.left.update(fl, hl, tl)
+        right = self.right.update(fr, hr, tr)
         return Contact(
             {LEFT: left, RIGHT: right},
             {LEFT: self.left.touching, RIGHT: self.right.touching},

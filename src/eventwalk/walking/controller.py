@@ -40,6 +40,7 @@ from eventwalk.config import RunConfig
 from eventwalk.control import ik
 from eventwalk.control.contact import Contact, ContactDetector
 from eventwalk.control.estimation import Estimate, StateEstimator
+from eventwalk.control.foot_inertia import FootInertia
 from eventwalk.control.foot_support import FootSupport, FootSupportEstimator
 from eventwalk.control.lumping import lump_three_mass
 from eventwalk.control.stabilizer import (
@@ -139,7 +140,11 @@ class WalkingController:
                 self.dt,
             )  # fmt: skip
         self.swing_height = SwingHeightFeedback(cfg.control, self.dt)
-        self.contacts = ContactDetector(cfg.events)
+        self.contacts = ContactDetector(
+            cfg.events,
+            FootInertia(p, self.estimator.model, self.dt)
+            if cfg.events.ft_inertia and cfg.impact_enabled else None,
+        )  # beyond the paper: eq. F1, event-based modes
         # the swing foot's yield on an early touch is an early-contact response: not in
         # the clock-timed ``normal`` mode, whose swing foot is purely position controlled
         ev = cfg.events
