@@ -30,18 +30,17 @@ from __future__ import annotations
 
 import mujoco
 
+from eventwalk.control.kinematics import Rows9, Vec3
 from eventwalk.control.leg_fk import _feet
 from eventwalk.control.leg_geometry import _geom, _q_array
 from eventwalk.robot.params import RobotParams
 from eventwalk.types import GRAVITY, LEFT, RIGHT, FloatArray, Side
 
-_ORIGIN = (0.0, 0.0, 0.0)
-_IDENTITY = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
-
-Point = tuple[float, float, float]
+_ORIGIN: Vec3 = (0.0, 0.0, 0.0)
+_IDENTITY: Rows9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 
 
-def foot_mass_centre(model: mujoco.MjModel, side: Side) -> tuple[float, Point]:
+def foot_mass_centre(model: mujoco.MjModel, side: Side) -> tuple[float, Vec3]:
     """The mass ``m_b`` under a foot's F/T sensor (foot and toe) and its centre in the sole
     frame (the toe joint at zero) [kg, m]."""
     foot, toe = model.body(f"{side}_foot"), model.body(f"{side}_toe")
@@ -62,7 +61,7 @@ class FootInertia:
         self._consts = _geom(params).consts
         self._mass = {s: foot_mass_centre(model, s) for s in (LEFT, RIGHT)}
         self._inv_dt2 = 1.0 / (dt * dt)
-        self._history: list[tuple[Point, Point]] = []
+        self._history: list[tuple[Vec3, Vec3]] = []
         """The feet's centres of mass of the last two cycles (upper-body frame)."""
 
     def update(self, q: FloatArray, imu_accel: FloatArray) -> tuple[float, float]:
@@ -84,7 +83,7 @@ class FootInertia:
         )
 
 
-def _centre(a: Point, r: tuple[float, ...], c: Point) -> Point:
+def _centre(a: Vec3, r: Rows9, c: Vec3) -> Vec3:
     """``a + R c`` with ``R`` row-major."""
     return (
         a[0] + r[0] * c[0] + r[1] * c[1] + r[2] * c[2],
@@ -94,7 +93,7 @@ def _centre(a: Point, r: tuple[float, ...], c: Point) -> Point:
 
 
 def _correction(
-    m: float, r: tuple[float, ...], s: Point, p0: Point, p1: Point, p2: Point, inv_dt2: float
+    m: float, r: Rows9, s: Vec3, p0: Vec3, p1: Vec3, p2: Vec3, inv_dt2: float
 ) -> float:
     """``m (e_z . R^T (s + p_dd) - |g|)`` of eq. F1, ``p_dd = (p0 - 2 p1 + p2) / dt^2``."""
     ax = s[0] + (p0[0] - 2.0 * p1[0] + p2[0]) * inv_dt2
