@@ -51,12 +51,8 @@ def _swing(model: mujoco.MjModel, t: float) -> tuple[np.ndarray, float, np.ndarr
     d.qpos[2] = 1.5
     mujoco.mj_inverse(model, d)
     sl = sensor_slices(model)
-    q = np.array([d.qpos[model.joint(n).qposadr[0]] for n in _joint_names(model)])
+    q = np.array([d.qpos[model.joint(n).qposadr[0]] for n in JOINT_NAMES])
     return q, -float(d.sensordata[sl["r_ft_force"]][2]), np.array(d.sensordata[sl["imu_accel"]])
-
-
-def _joint_names(model: mujoco.MjModel) -> list[str]:
-    return list(JOINT_NAMES)
 
 
 def test_a_swinging_foot_reads_as_a_foot_at_rest(model: mujoco.MjModel) -> None:

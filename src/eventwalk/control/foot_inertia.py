@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import mujoco
 
+from eventwalk.control.estimation import _in_subtree
 from eventwalk.control.kinematics import Rows9, Vec3
 from eventwalk.control.leg_fk import _feet
 from eventwalk.control.leg_geometry import _geom, _q_array
@@ -41,13 +42,16 @@ _IDENTITY: Rows9 = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0)
 
 
 def foot_mass_centre(model: mujoco.MjModel, side: Side) -> tuple[float, Vec3]:
-    """The mass ``m_b`` under a foot's F/T sensor (foot and toe) and its centre in the sole
-    frame (the toe joint at zero) [kg, m]."""
-    foot, toe = model.body(f"{side}_foot"), model.body(f"{side}_toe")
-    mf, mt = float(foot.mass[0]), float(toe.mass[0])
-    cf, ct = foot.ipos, toe.pos + toe.ipos  # the toe is a child of the foot
-    m = mf + mt
-    c = (mf * cf + mt * ct) / m
+    """The mass ``m_b`` under a foot's F/T sensor (the foot's subtree, as the state
+    estimator's static compensation takes it) and its centre in the sole frame, the joints
+    at zero [kg, m]."""
+    foot = model.body(f"{side}_foot").id
+    below = [b for b in range(model.nbody) if _in_subtree(model, b, foot)]
+    d = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, d)
+    masses = model.body_mass[below]
+    m = float(masses.sum())
+    c = d.xmat[foot].reshape(3, 3).T @ (masses @ d.xipos[below] / m - d.xpos[foot])
     return m, (float(c[0]), float(c[1]), float(c[2]))
 
 
