@@ -119,9 +119,9 @@ def test_section_validate_methods_remain() -> None:
 def test_digest_of_the_defaults_is_unchanged() -> None:
     # the store keys runs by this digest: a default changed on purpose changes it (and the
     # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper;
-    # the ankle conform, the edge hold, the glide from the estimated CoM, the heel lift and
-    # the experimental F/T inertia switch changed it)
-    assert RunConfig().digest() == "883d783f8e464374"
+    # the ankle conform, the edge hold, the glide from the estimated CoM, the heel lift, the
+    # experimental F/T inertia switch and the capture step's two triggers changed it)
+    assert RunConfig().digest() == "5b123aa927df8e9e"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

@@ -115,9 +115,10 @@ class EventConfig:
     """The ZMP is kept this far inside the supported part of the sole [m]."""
     capture_step: bool = True
     """Beyond the paper: in the SSP, while the ZMP is pinned on the wrong side of its
-    reference, the running step's foothold (and every later one) moves to capture the
-    measured error of the CoM's divergent component, on a stance foot that touched down on
-    time (eqs. C1-C5, phases/capture_step.py); event-based modes only."""
+    reference (along the walk; sideways see ``capture_sideways``), the running step's
+    foothold (and every later one) moves to capture the measured error of the CoM's
+    divergent component, on a stance foot whose touchdown was not late (eqs. C1-C5,
+    phases/capture_step.py); event-based modes only."""
     capture_deadband: Annotated[float, Range(0.0, 0.2, "m")] = 0.04
     """DCM error that moves no foothold [m] (above the error of undisturbed walking)."""
     capture_speed: Annotated[float, Range(0.0, 5.0, "m/s")] = 1.0
@@ -138,6 +139,12 @@ class EventConfig:
     capture_settle: Annotated[float, Range(0.0, 0.5, "s")] = 0.05
     """Time into the SSP at which the CoM error's measurement starts (``e_0``) [s]: the
     estimate settles on the new stance foot."""
+    capture_sideways: bool = True
+    """Sideways the DCM error alone moves the foothold: eq. C4 (the ZMP pinned on the wrong
+    side of its reference) gates the motion along the walk only (phases/capture_step.py)."""
+    capture_after_early: bool = True
+    """Eq. C5 admits an early touchdown as well as a nominal one: only after a late one (a
+    glide) is the next SSP left to the glide's response."""
     capture_filter: Annotated[float, Range(0.001, 1.0, "s")] = 0.02
     """Time constant of the CoM error's rate filter [s]; the foothold moves from
     ``capture_settle + capture_filter`` into the SSP."""

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 from machine_fixture import make_machine
 
-from eventwalk.phases.base import NO_FEEDBACK
-from eventwalk.phases.capture_step import capture_target
+from eventwalk.phases.base import NO_FEEDBACK, PhaseContext, StepEvent
+from eventwalk.phases.capture_step import armed_by_touchdown, capture_target
 from eventwalk.phases.machine import PhaseMachine
 from eventwalk.types import GRAVITY, Side
 
@@ -68,7 +68,9 @@ def test_a_foot_that_cannot_carry_the_zmp_moves_the_next_footholds_forward() -> 
 
 
 @pytest.mark.parametrize("case", ["zmp follows", "paper", "normal mode", "switch off"])
-def test_no_shift_while_the_ankle_has_authority_or_the_switch_is_off(case: str) -> None:
+def test_no_shift_along_the_walk_while_the_ankle_has_authority_or_the_switch_is_off(
+    case: str,
+) -> None:
     zmp = (lambda tau: (0.0, 0.0)) if case == "zmp follows" else zmp_stuck
     kw = {"paper": case == "paper", "mode": "normal" if case == "normal mode" else
           "impact+glide"}
@@ -101,3 +103,46 @@ def test_sideways_the_swing_foot_keeps_its_distance_from_the_stance_foot() -> No
     assert (after[2][1] - base[1]) * inward > 0.0  # it moved inwards ...
     gap = abs(after[2][1] - stance_y)
     assert gap == pytest.approx(m.cfg.events.capture_min_width, abs=1e-9)  # ... to the limit
+
+
+def drifting_outwards(m: PhaseMachine, step: int):
+    """The CoM drifts away from the SSP's stance foot, sideways, at 0.3 m/s from 0.1 s in."""
+    seg = next(s for s in m.pattern.timeline.segments if s.kind == "SSP" and s.step == step)
+    outward = 1.0 if seg.swing is Side.LEFT else -1.0  # towards the swing foot's side
+    return outward, lambda tau: (0.0, outward * 0.3 * max(tau - 0.1, 0.0))
+
+
+@pytest.mark.parametrize("sideways", [True, False])
+def test_sideways_the_dcm_error_alone_moves_the_foothold(sideways: bool) -> None:
+    """Eq. (C4y): the ZMP follows its reference (no C4), yet the foothold moves sideways."""
+    m = make(capture_sideways=sideways)
+    base = m.pattern.footsteps[2].pos.copy()
+    outward, com = drifting_outwards(m, 2)
+    after = walk(m, 2, com, lambda tau: (0.0, 0.0))
+    dy = (after[2][1] - base[1]) * outward
+    if sideways:
+        assert 0.02 < dy <= m.cfg.events.capture_max_y + 1e-12
+        assert after[2][0] == pytest.approx(base[0])  # along the walk C4 still gates it
+    else:
+        assert dy == pytest.approx(0.0, abs=1e-15)
+
+
+def test_a_drift_within_the_deadband_moves_nothing_sideways() -> None:
+    m = make()
+    base = [f.pos.copy() for f in m.pattern.footsteps]
+    outward, _ = drifting_outwards(m, 2)
+    after = walk(m, 2, lambda tau: (0.0, outward * 0.01), lambda tau: (0.0, 0.0))
+    for a, b in zip(after, base, strict=True):
+        np.testing.assert_allclose(a, b, atol=1e-15)
+
+
+@pytest.mark.parametrize(("kind", "after_early", "armed"), [
+    ("nominal", False, True), ("early", False, False), ("late", False, False),
+    ("nominal", True, True), ("early", True, True), ("late", True, False),
+])
+def test_which_touchdowns_arm_the_capture_step(kind: str, after_early: bool, armed: bool) -> None:
+    """Eq. (C5): nominal, and early with ``capture_after_early``; never late (a glide)."""
+    ctx = PhaseContext(cfg=make().cfg, pattern=make().pattern)
+    ctx.events.append(StepEvent(step=3, kind=kind, t_s=1.0))
+    assert armed_by_touchdown(ctx, 3, after_early) is armed
+    assert armed_by_touchdown(ctx, 2, after_early) is False  # another step's touchdown

@@ -18,16 +18,21 @@ linear inverted pendulum's divergent component of motion (DCM, "capture point"),
 * the foothold shift that captures it where the SSP ends, ``t_1``: an error of the DCM
   grows as ``e^{omega t}`` while the ZMP stays put, so ``d = e_xi e^{omega (t_1 - t)}``,
   0 while ``|e_xi| <= capture_deadband`` (C3);
-* it fires only while the measured ZMP is pinned on the wrong side of its reference,
-  ``e_xi (p_meas - p_cmd) < 0`` and ``|p_meas - p_cmd| > capture_zmp_error``, for
-  ``capture_zmp_time`` (C4): the CoM runs ahead while the ZMP stays behind (a heel on an
-  edge), or lags while the ZMP stays ahead (a toe on a step). The foot cannot make the ZMP
-  that would correct the error; while it can (the ZMP displaced the way the error needs)
-  the stabilizer corrects it itself;
-* and only on a stance foot that touched down on time, a ``nominal`` touchdown (C5): this
-  is the case the paper's events cannot see (a heel on an edge lands on time). After an
-  early or a late contact the impact and glide phases have already answered, and the CoM's
-  error in the next SSP is their transient, which the stabilizer absorbs (measured: with
+* along the walk it fires only while the measured ZMP is pinned on the wrong side of its
+  reference, ``e_xi (p_meas - p_cmd) < 0`` and ``|p_meas - p_cmd| > capture_zmp_error``,
+  for ``capture_zmp_time`` (C4): the CoM runs ahead while the ZMP stays behind (a heel on
+  an edge), or lags while the ZMP stays ahead (a toe on a step). The foot cannot make the
+  ZMP that would correct the error; while it can (the ZMP displaced the way the error
+  needs) the stabilizer corrects it itself. Sideways (``capture_sideways``) the DCM error
+  alone fires it, beyond the deadband (C4y): half a sole's width (7.5 cm) is all the
+  lateral authority an ankle has, and a tile's or a step's edge along the sole takes part
+  of that away while the ZMP may still sit on the side the error needs (rough course 34 of
+  seed 0: the CoP at the tile's edge, 4 cm off its reference, then at the sole's inner
+  edge, while the CoM drifts 10 cm sideways in one SSP; docs/robustness.md, section 1);
+* and only on a stance foot whose touchdown was ``nominal`` or, with
+  ``capture_after_early``, ``early`` (C5): a heel on an edge lands on time, a foot on a
+  tile's edge early. After a late contact the glide has already answered, and the CoM's
+  error in the next SSP is its transient, which the stabilizer absorbs (measured: with
   captures after glides, the obstacle scenario falls at 5-6.5 cm).
 
 Then, up to ``capture_until`` of the SSP, the running step's foothold and every later one
@@ -56,9 +61,11 @@ from eventwalk.phases.base import PhaseContext
 from eventwalk.types import GRAVITY, LEFT, PhaseName
 
 
-def landed_on_time(ctx: PhaseContext, step: int) -> bool:
-    """Eq. (C5): step ``step``'s touchdown was ``nominal`` (no event phase responded to it)."""
-    return any(e.step == step and e.kind == "nominal" for e in ctx.events)
+def armed_by_touchdown(ctx: PhaseContext, step: int, after_early: bool) -> bool:
+    """Eq. (C5): step ``step``'s touchdown was ``nominal`` (no event phase responded to it)
+    or, if ``after_early``, ``early`` (the impact phase stopped the foot); not ``late``."""
+    kinds = ("nominal", "early") if after_early else ("nominal",)
+    return any(e.step == step and e.kind in kinds for e in ctx.events)
 
 
 def capture_target(xi: float, t_left: float, omega: float, deadband: float) -> float:
@@ -86,7 +93,7 @@ class CaptureStep:
         self.saturated = [0.0, 0.0]
         """How long the ZMP has been pinned on the wrong side of its reference [s] (x, y)."""
         self.armed = False
-        """The stance foot of the running step touched down on time (eq. C5)."""
+        """The stance foot of the running step touched down as eq. (C5) asks."""
 
     def dcm_error(self) -> tuple[float, float]:
         """Eq. (C2) of the latest error."""
@@ -117,7 +124,7 @@ class CaptureStep:
         if cur.step != self.step:
             self.step, self.shift, self.unplanned, self.origin = cur.step, [0.0, 0.0], 0.0, None
             self.saturated = [0.0, 0.0]
-            self.armed = landed_on_time(ctx, cur.step - 1)
+            self.armed = armed_by_touchdown(ctx, cur.step - 1, ev.capture_after_early)
         if not self.armed:
             return False
         t_in = ctx.t - cur.t0
@@ -130,6 +137,7 @@ class CaptureStep:
         z_err = ctx.feedback.zmp_error or (0.0, 0.0)
         for i in (0, 1):  # eq. (C4): the ZMP is pinned on the wrong side of its reference
             lags = xi[i] * z_err[i] < 0.0 and abs(z_err[i]) > ev.capture_zmp_error
+            lags = lags or (i == 1 and ev.capture_sideways)  # (C4y): sideways, e_xi alone
             self.saturated[i] = self.saturated[i] + self.dt if lags else 0.0
         limit = (ev.capture_max_x, ev.capture_max_y)
         max_step = ev.capture_speed * self.dt
