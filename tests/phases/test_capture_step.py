@@ -142,7 +142,8 @@ def test_a_drift_within_the_deadband_moves_nothing_sideways() -> None:
 ])
 def test_which_touchdowns_arm_the_capture_step(kind: str, after_early: bool, armed: bool) -> None:
     """Eq. (C5): nominal, and early with ``capture_after_early``; never late (a glide)."""
-    ctx = PhaseContext(cfg=make().cfg, pattern=make().pattern)
+    m = make()
+    ctx = PhaseContext(cfg=m.cfg, pattern=m.pattern)
     ctx.events.append(StepEvent(step=3, kind=kind, t_s=1.0))
     assert armed_by_touchdown(ctx, 3, after_early) is armed
     assert armed_by_touchdown(ctx, 2, after_early) is False  # another step's touchdown

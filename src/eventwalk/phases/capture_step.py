@@ -24,7 +24,8 @@ linear inverted pendulum's divergent component of motion (DCM, "capture point"),
   an edge), or lags while the ZMP stays ahead (a toe on a step). The foot cannot make the
   ZMP that would correct the error; while it can (the ZMP displaced the way the error
   needs) the stabilizer corrects it itself. Sideways (``capture_sideways``) the DCM error
-  alone fires it, beyond the deadband (C4y): half a sole's width (7.5 cm) is all the
+  alone fires it, beyond the deadband, from ``capture_zmp_time`` into the measurement
+  (C4y): half a sole's width (7.5 cm) is all the
   lateral authority an ankle has, and a tile's or a step's edge along the sole takes part
   of that away while the ZMP may still sit on the side the error needs (rough course 34 of
   seed 0: the CoP at the tile's edge, 4 cm off its reference, then at the sole's inner
@@ -91,7 +92,10 @@ class CaptureStep:
         self.unplanned = 0.0
         """Foothold motion since the CoG was last replanned [m]."""
         self.saturated = [0.0, 0.0]
-        """How long the ZMP has been pinned on the wrong side of its reference [s] (x, y)."""
+        """How long eq. (C4) has held [s] (x, y): the ZMP pinned on the wrong side of its
+        reference; sideways with ``capture_sideways`` (C4y), the time since the
+        measurement began, so the foothold moves ``capture_zmp_time`` after it at the
+        earliest on both axes."""
         self.armed = False
         """The stance foot of the running step touched down as eq. (C5) asks."""
 
