@@ -9,8 +9,9 @@ The switches (issue 9, part 2; docs/robustness.md): on by default ``events.captu
 (footholds follow the measured DCM), ``events.stub_relift`` (a stubbed swing foot lifted
 over what it touched), ``events.ankle_conform`` (a standing foot keeps the tilt its ankle
 admittance finds on tilted support) and ``events.edge_hold`` (after an early touchdown on
-the front of a sole, the ZMP kept there and the DSP extended) and ``events.heel_lift`` (a
-leg out of reach stands on its toe); experimental and off by
+the front of a sole, the ZMP kept there and the DSP extended), ``events.heel_lift`` (a
+leg out of reach stands on its toe) and ``events.dcm_feedback`` (the stabilizer's ZMP
+follows the measured DCM); experimental and off by
 default until the benchmark shows them better than the paper on today's controller:
 ``events.glide_deadband`` (the glide's foothold response weighted by the descent found)
 and ``events.partial_foothold`` (the ZMP kept on the part of a sole that carries load).
@@ -36,6 +37,7 @@ BEYOND_PAPER: tuple[str, ...] = (
     "events.ft_inertia",
     "events.partial_foothold",
     "events.glide_deadband",
+    "events.dcm_feedback",
 )
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
 paper; each is a ``bool``, ``True`` by default unless it is in :data:`EXPERIMENTAL`."""

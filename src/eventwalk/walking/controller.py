@@ -39,6 +39,7 @@ import numpy as np
 from eventwalk.config import RunConfig
 from eventwalk.control import ik
 from eventwalk.control.contact import Contact, ContactDetector
+from eventwalk.control.dcm_feedback import DcmFeedback
 from eventwalk.control.estimation import Estimate, StateEstimator
 from eventwalk.control.foot_inertia import FootInertia
 from eventwalk.control.foot_support import FootSupport, FootSupportEstimator
@@ -164,6 +165,10 @@ class WalkingController:
             FootSupportEstimator(ev, p, self.stabilizer.weight, self.dt, edge=True)
             if ev.edge_hold and cfg.impact_enabled else None
         )  # beyond the paper: a foot resting on its front part in a DSP (phases/edge_hold.py)
+        self.dcm = (
+            DcmFeedback(ev, gait.cog_height, self.dt)
+            if ev.dcm_feedback and cfg.impact_enabled else None
+        )  # beyond the paper: the ZMP follows the measured DCM (eqs. D1-D3)
         self._toe_off = ToeOff(p) if self.reach is None else ToeOff(p, HEEL_LIFT_ITERATIONS)
         self._knee_lo = p.software_range("l_knee")[0]
         self._reach_lift = ev.heel_lift and cfg.impact_enabled and self.reach is None
@@ -257,7 +262,10 @@ class WalkingController:
     ) -> FootOffsets:
         """The stabilizer's foot offsets (its tasks: :func:`stages.stabilizer_tasks`)."""
         cop_ref = cop_refs(s.t, cmd, self.pattern.timeline)
-        return self.stabilizer.update(*stabilizer_tasks(s, cmd, contact, est, lowering, cop_ref))
+        tasks = stabilizer_tasks(s, cmd, contact, est, lowering, cop_ref)
+        if self.dcm is None:
+            return self.stabilizer.update(*tasks)
+        return self.stabilizer.update(*tasks, self.dcm.update(self._feedback.com_error))
 
     def _foot_support(
         self, t: float, cmd: Command, contact: Contact, est: Estimate,
