@@ -270,3 +270,18 @@ def test_the_ft_inertia_switch_acts_in_the_event_modes_only(
     ev = dataclasses.replace(RunConfig().events, ft_inertia=switch)
     ctl = WalkingController(RunConfig(mode=mode, gait=GAIT, events=ev))
     assert (ctl.contacts.inertia is not None) is compensated
+
+
+@pytest.mark.parametrize(("mode", "switch", "built"), [
+    ("impact+glide", True, True), ("impact", True, True), ("normal", True, False),
+    ("impact+glide", False, False), ("impact+glide+height", True, True),
+])  # fmt: skip
+def test_the_dcm_feedback_acts_in_the_event_modes_only(
+    mode: str, switch: bool, built: bool
+) -> None:
+    # eqs. (D1-D3) of control/dcm_feedback.py (events.dcm_feedback): a stage of the
+    # stabilizer in the event-based modes; the clock-timed mode is the paper's
+    ev = dataclasses.replace(RunConfig().events, dcm_feedback=switch)
+    ctl = WalkingController(RunConfig(mode=mode, gait=GAIT, events=ev))
+    assert (ctl.dcm is not None) is built
+    assert RunConfig().events.dcm_feedback  # on by default

@@ -8,7 +8,10 @@ The ideal pattern is modified in three steps every control cycle:
        dT = Kp (phi_d - phi) + Kd (phid_d - phid),     phi_d = phid_d = 0
 
    A positive pitch (leaning forward) asks for a negative ground moment about y, i.e. a
-   centre of pressure moved towards the toes, which rights the robot.
+   centre of pressure moved towards the toes, which rights the robot. Beyond the paper
+   (``events.dcm_feedback``, the event-based modes), the DCM feedback's ZMP shift ``dp``
+   (control/dcm_feedback.py, eq. D3) adds the moment of the load moved by it,
+   ``dT += m g (dp_y, -dp_x)`` (eq. D4), so every loaded foot's reference CoP moves by ``dp``.
 2. **Load split.** The desired total force ``F = (0, 0, m g)`` and moment act at the ZMP
    reference; foot ``i`` carries the share ``lambda_i`` of the load distribution::
 

@@ -9,7 +9,8 @@ records (the cycle's state between cycles is the controller's, assigned only in
                  -> fold offsets                       a touchdown moved the plan to the foot
                  -> estimation         Estimate        IMU, kinematics, F/T -> ZMP, CoM
                  -> swing lowering     SwingLowering   the glide's force-controlled descent
-                 -> stabilizer         FootOffsets     inclination, load split, admittance
+                 -> stabilizer         FootOffsets     inclination (+ the DCM feedback's
+                                                       ZMP shift), load split, admittance
                  -> foot support       FootSupport     partial footholds (beyond the paper)
                  -> foot heights       FootOffsets     + descent and swing-height feedback
                  -> body lowering      Command         the glide's share of the descent
