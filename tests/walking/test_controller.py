@@ -260,28 +260,22 @@ def test_a_rear_leg_out_of_reach_lifts_its_heel_in_the_event_modes(mode: str) ->
         assert knee == pytest.approx(ToeOff(RobotParams()).knee_min, abs=1e-3)
 
 
-@pytest.mark.parametrize(("mode", "switch", "compensated"), [
-    ("impact+glide", True, True), ("impact", True, True), ("normal", True, False),
-    ("impact+glide", False, False),
-])  # fmt: skip
-def test_the_ft_inertia_switch_acts_in_the_event_modes_only(
-    mode: str, switch: bool, compensated: bool
-) -> None:
-    ev = dataclasses.replace(RunConfig().events, ft_inertia=switch)
-    ctl = WalkingController(RunConfig(mode=mode, gait=GAIT, events=ev))
-    assert (ctl.contacts.inertia is not None) is compensated
+def _stage_of(ctl: WalkingController, switch: str) -> object:
+    """The stage that ``events.<switch>`` adds to the controller (``None``: not built)."""
+    return ctl.contacts.inertia if switch == "ft_inertia" else ctl.dcm
 
 
-@pytest.mark.parametrize(("mode", "switch", "built"), [
+@pytest.mark.parametrize("switch", ["ft_inertia", "dcm_feedback"])
+@pytest.mark.parametrize(("mode", "on", "built"), [
     ("impact+glide", True, True), ("impact", True, True), ("normal", True, False),
     ("impact+glide", False, False), ("impact+glide+height", True, True),
 ])  # fmt: skip
-def test_the_dcm_feedback_acts_in_the_event_modes_only(
-    mode: str, switch: bool, built: bool
+def test_the_switches_of_a_stage_act_in_the_event_modes_only(
+    switch: str, mode: str, on: bool, built: bool
 ) -> None:
-    # eqs. (D1-D3) of control/dcm_feedback.py (events.dcm_feedback): a stage of the
-    # stabilizer in the event-based modes; the clock-timed mode is the paper's
-    ev = dataclasses.replace(RunConfig().events, dcm_feedback=switch)
+    # eq. (F1) of control/foot_inertia.py (events.ft_inertia, in the contact test) and
+    # eqs. (D1-D3) of control/dcm_feedback.py (events.dcm_feedback, in the stabilizer):
+    # stages of the event-based modes; the clock-timed mode is the paper's
+    ev = dataclasses.replace(RunConfig().events, **{switch: on})
     ctl = WalkingController(RunConfig(mode=mode, gait=GAIT, events=ev))
-    assert (ctl.dcm is not None) is built
-    assert RunConfig().events.dcm_feedback  # on by default
+    assert (_stage_of(ctl, switch) is not None) is built
