@@ -194,20 +194,20 @@ class EventConfig:
 
     dcm_feedback: bool = True
     """Beyond the paper: the stabilizer moves the ZMP reference by ``dcm_gain`` times the
-    measured DCM error beyond ``dcm_deadband`` (eqs. D1-D3, control/dcm_feedback.py), so a
+    measured DCM error beyond ``dcm_deadband`` (eqs. X1-X3, control/dcm_feedback.py), so a
     CoM that leaves its plan is pulled back by the feet, not only through the upper body's
     tilt; event-based modes only. On by default since it was measured on the whole
     benchmark at seeds 0 and 1 (docs/results.md)."""
     dcm_gain: Annotated[float, Range(0.0, 10.0)] = 1.5
-    """``K`` of eq. (D3): the ZMP shift per metre of DCM error [-]."""
+    """``K`` of eq. (X3): the ZMP shift per metre of DCM error [-]."""
     dcm_deadband: Annotated[float, Range(0.0, 0.2, "m")] = 0.02
     """DCM error that moves no ZMP [m] (above the error of undisturbed walking)."""
     dcm_filter: Annotated[float, Range(0.001, 1.0, "s")] = 0.05
-    """Time constant of the CoM error's rate filter [s] (eq. D2)."""
+    """Time constant of the CoM error's rate filter [s] (eq. X2)."""
     dcm_bias_tau: Annotated[float, Range(0.01, 100.0, "s")] = 1.0
-    """Time constant of the CoM error's slow part, which is not fed back [s] (eq. D1)."""
+    """Time constant of the CoM error's slow part, which is not fed back [s] (eq. X1)."""
     dcm_max_shift: Annotated[float, Range(0.0, 0.2, "m")] = 0.05
-    """Largest ZMP shift [m] (eq. D3)."""
+    """Largest ZMP shift [m] (eq. X3)."""
 
     def validate(self) -> None:
         """Raise :class:`ConfigError` unless every field is in its range."""

@@ -1,4 +1,4 @@
-"""The DCM feedback's ZMP shift (eqs. D1-D3, control/dcm_feedback.py)."""
+"""The DCM feedback's ZMP shift (eqs. X1-X3, control/dcm_feedback.py)."""
 
 import dataclasses
 import math

@@ -254,7 +254,7 @@ def test_held_foot_returns_to_flat_off_the_ground():
 
 
 def test_zmp_shift_moves_the_desired_cop():
-    # eq. (D3): a ZMP shift of 2 cm forward asks for the CoP 2 cm ahead: a foot whose CoP
+    # eq. (X3): a ZMP shift of 2 cm forward asks for the CoP 2 cm ahead: a foot whose CoP
     # is on its old reference now presses too much on its heel and turns toes down
     st = Stabilizer(ControlConfig(), total_mass=600.0 / 9.81, dt=0.001)
     task = FootTask(True, True, 1.0, (0.0, 0.1), (0.0, 0.1), 600.0, (0.0, 0.1))

@@ -274,7 +274,7 @@ def test_the_switches_of_a_stage_act_in_the_event_modes_only(
     switch: str, mode: str, on: bool, built: bool
 ) -> None:
     # eq. (F1) of control/foot_inertia.py (events.ft_inertia, in the contact test) and
-    # eqs. (D1-D3) of control/dcm_feedback.py (events.dcm_feedback, in the stabilizer):
+    # eqs. (X1-X3) of control/dcm_feedback.py (events.dcm_feedback, in the stabilizer):
     # stages of the event-based modes; the clock-timed mode is the paper's
     ev = dataclasses.replace(RunConfig().events, **{switch: on})
     ctl = WalkingController(RunConfig(mode=mode, gait=GAIT, events=ev))

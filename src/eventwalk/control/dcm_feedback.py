@@ -15,18 +15,18 @@ tracking). Per axis, every control cycle:
   slow part ``b`` (a first-order low-pass of time constant ``dcm_bias_tau``: a model error,
   e.g. an upper body heavier than the model, biases the estimate and is not a fall)::
 
-      e = c_est - c_cmd,   b' = (e - b) / tau_b,   e_h = e - b                     (D1)
+      e = c_est - c_cmd,   b' = (e - b) / tau_b,   e_h = e - b                     (X1)
 
 * its rate ``r`` through a first-order filter (time constant ``dcm_filter``) and the DCM
   error::
 
-      r' = (e_h' - r) / tau_r,   e_xi = e_h + r / omega                            (D2)
+      r' = (e_h' - r) / tau_r,   e_xi = e_h + r / omega                            (X2)
 
 * the ZMP shift, zero within the deadband ``d`` (``dcm_deadband``, above the DCM error of
   undisturbed walking, so the flat-ground walks are the paper's bit for bit), at most
   ``dcm_max_shift``::
 
-      dp = clip(K dz_d(e_xi), -dp_max, dp_max),   dz_d(x) = sign(x) max(|x| - d, 0)  (D3)
+      dp = clip(K dz_d(e_xi), -dp_max, dp_max),   dz_d(x) = sign(x) max(|x| - d, 0)  (X3)
 
   (``K``: ``dcm_gain``). The stabilizer adds it to the correcting moment of its inclination
   control, ``dT += m g (dp_y, -dp_x)`` (control/stabilizer.py), so every loaded foot's
@@ -45,12 +45,12 @@ XY = tuple[float, float]
 
 
 def deadzone(x: float, d: float) -> float:
-    """``sign(x) max(|x| - d, 0)`` (eq. D3's ``dz_d``)."""
+    """``sign(x) max(|x| - d, 0)`` (eq. X3's ``dz_d``)."""
     return x - d if x > d else x + d if x < -d else 0.0
 
 
 class DcmFeedback:
-    """Eqs. (D1-D3): the ZMP shift from the measured DCM error (module doc).
+    """Eqs. (X1-X3): the ZMP shift from the measured DCM error (module doc).
 
     Args:
         ev: the gains (``dcm_gain``, ``dcm_deadband``, ``dcm_filter``, ``dcm_bias_tau``,
@@ -73,7 +73,7 @@ class DcmFeedback:
 
     def update(self, com_error: XY | None) -> XY:
         """One cycle: the ZMP shift ``dp`` (x, y) [m] for the CoM error ``com_error`` (eq.
-        D1's ``e``; ``None`` before the first estimate: no shift)."""
+        X1's ``e``; ``None`` before the first estimate: no shift)."""
         if com_error is None:
             return 0.0, 0.0
         if self._bias is None:  # the first estimate: no error yet

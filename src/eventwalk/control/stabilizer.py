@@ -10,8 +10,8 @@ The ideal pattern is modified in three steps every control cycle:
    A positive pitch (leaning forward) asks for a negative ground moment about y, i.e. a
    centre of pressure moved towards the toes, which rights the robot. Beyond the paper
    (``events.dcm_feedback``, the event-based modes), the DCM feedback's ZMP shift ``dp``
-   (control/dcm_feedback.py, eq. D3) adds the moment of the load moved by it,
-   ``dT += m g (dp_y, -dp_x)`` (eq. D4), so every loaded foot's reference CoP moves by ``dp``.
+   (control/dcm_feedback.py, eq. X3) adds the moment of the load moved by it,
+   ``dT += m g (dp_y, -dp_x)`` (eq. X4), so every loaded foot's reference CoP moves by ``dp``.
 2. **Load split.** The desired total force ``F = (0, 0, m g)`` and moment act at the ZMP
    reference; foot ``i`` carries the share ``lambda_i`` of the load distribution::
 
@@ -420,7 +420,7 @@ class Stabilizer:
         zmp_shift: XY = (0.0, 0.0),
     ) -> FootOffsets:
         """One control cycle: the three steps of the module docstring. ``zmp_shift``: the
-        ZMP reference moved by the DCM feedback (control/dcm_feedback.py, eq. D3), added to
+        ZMP reference moved by the DCM feedback (control/dcm_feedback.py, eq. X3), added to
         the inclination's correcting moment as ``dT += m g (dp_y, -dp_x)``."""
         self._state, (a, b, c, d, e, f) = _step(
             self._gains, self._state, _plain(inc), _plain(left), _plain(right),

@@ -169,7 +169,7 @@ class WalkingController:
         self.dcm = (
             DcmFeedback(ev, gait.cog_height, self.dt)
             if ev.dcm_feedback and cfg.impact_enabled else None
-        )  # beyond the paper: the ZMP follows the measured DCM (eqs. D1-D3)
+        )  # beyond the paper: the ZMP follows the measured DCM (eqs. X1-X3)
         self._toe_off = ToeOff(p) if self.reach is None else ToeOff(p, HEEL_LIFT_ITERATIONS)
         self._knee_lo = p.software_range("l_knee")[0]
         self._reach_lift = ev.heel_lift and cfg.impact_enabled and self.reach is None
