@@ -79,19 +79,19 @@ class DcmFeedback:
         if self._bias is None:  # the first estimate: no error yet
             self._bias = com_error
             return 0.0, 0.0
-        out = [0.0, 0.0]
-        bias = list(self._bias)
-        rate = list(self._rate)
-        last = list(self._last)
-        for i in (0, 1):
-            bias[i] += self._a_bias * (com_error[i] - bias[i])
-            e_h = com_error[i] - bias[i]
-            rate[i] += self._a_rate * ((e_h - last[i]) / self.dt - rate[i])
-            last[i] = e_h
-            xi = e_h + rate[i] / self.omega
-            shift = self.gain * deadzone(xi, self.deadband)
-            out[i] = min(max(shift, -self.max_shift), self.max_shift)
-        self._bias = (bias[0], bias[1])
-        self._rate = (rate[0], rate[1])
-        self._last = (last[0], last[1])
-        return out[0], out[1]
+        b, last, rate = self._bias, self._last, self._rate
+        x = self._axis(com_error[0], b[0], last[0], rate[0])
+        y = self._axis(com_error[1], b[1], last[1], rate[1])
+        self._bias, self._last, self._rate = (x[0], y[0]), (x[1], y[1]), (x[2], y[2])
+        return x[3], y[3]
+
+    def _axis(
+        self, e: float, bias: float, last: float, rate: float
+    ) -> tuple[float, float, float, float]:
+        """Eqs. (X1-X3) on one axis: the new slow part, high-passed error and rate, and the
+        ZMP shift."""
+        bias += self._a_bias * (e - bias)
+        e_h = e - bias
+        rate += self._a_rate * ((e_h - last) / self.dt - rate)
+        shift = self.gain * deadzone(e_h + rate / self.omega, self.deadband)
+        return bias, e_h, rate, min(max(shift, -self.max_shift), self.max_shift)

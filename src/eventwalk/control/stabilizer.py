@@ -350,14 +350,14 @@ def _swing_lift(g: tuple[float, ...], z: float, foot: FootTask, both: bool) -> f
 @jit
 def _step(
     g: tuple[float, ...], state: tuple[float, ...], inc: Inclination,
-    left: FootTask, right: FootTask, zmp_shift: XY,
+    left: FootTask, right: FootTask, shift_moment: XY,
 ) -> tuple[tuple[float, ...], tuple[float, float, float, float, float, float]]:
     """One control cycle (the three steps of the module docstring): the new state (as
-    :class:`_State`) and the offsets ``(roll, pitch, dz)`` left, then right."""
+    :class:`_State`) and the offsets ``(roll, pitch, dz)`` left, then right.
+    ``shift_moment``: eq. (X4)'s ``m g (dp_y, -dp_x)``, added to the inclination's."""
     rl_x, rl_y, rr_x, rr_y, dz, sw_l, sw_r, share_l, share_r, hl_x, hl_y, hr_x, hr_y = state
     d_moment = _inclination_moment(inc, g[0], g[1])
-    weight = g[17]
-    d_moment = (d_moment[0] + weight * zmp_shift[1], d_moment[1] - weight * zmp_shift[0])
+    d_moment = (d_moment[0] + shift_moment[0], d_moment[1] + shift_moment[1])
     rl_x, rl_y, hl_x, hl_y = _admittance(g, rl_x, rl_y, hl_x, hl_y, left, d_moment)
     rr_x, rr_y, hr_x, hr_y = _admittance(g, rr_x, rr_y, hr_x, hr_y, right, d_moment)
     both = left[0] and right[0]
@@ -422,8 +422,9 @@ class Stabilizer:
         """One control cycle: the three steps of the module docstring. ``zmp_shift``: the
         ZMP reference moved by the DCM feedback (control/dcm_feedback.py, eq. X3), added to
         the inclination's correcting moment as ``dT += m g (dp_y, -dp_x)``."""
+        w = self.weight
         self._state, (a, b, c, d, e, f) = _step(
             self._gains, self._state, _plain(inc), _plain(left), _plain(right),
-            (float(zmp_shift[0]), float(zmp_shift[1])),
+            (w * float(zmp_shift[1]), -(w * float(zmp_shift[0]))),
         )
         return FootOffsets(FootOffset(a, b, c), FootOffset(d, e, f))
