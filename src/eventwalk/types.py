@@ -44,3 +44,14 @@ class PhaseName(StrEnum):
     SSP = "SSP"
     IMPACT = "impact"
     GLIDE = "glide"
+
+
+class Touchdown(StrEnum):
+    """How a step's touchdown came, against its planned time (the step's record)."""
+
+    NOMINAL = "nominal"
+    """Within ``EventConfig.nominal_window`` of the planned end of the SSP."""
+    EARLY = "early"
+    """Before it: the impact phase (eq. 2), or a clock-timed mode's early contact."""
+    LATE = "late"
+    """After it: the glide phase (eqs. 3-10), or a clock-timed mode's late contact."""

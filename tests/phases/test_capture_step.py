@@ -11,7 +11,7 @@ from machine_fixture import make_machine
 from eventwalk.phases.base import NO_FEEDBACK, PhaseContext, StepEvent
 from eventwalk.phases.capture_step import armed_by_touchdown, capture_target
 from eventwalk.phases.machine import PhaseMachine
-from eventwalk.types import GRAVITY, Side
+from eventwalk.types import GRAVITY, Side, Touchdown
 
 DT = 0.001
 
@@ -144,6 +144,6 @@ def test_which_touchdowns_arm_the_capture_step(kind: str, after_early: bool, arm
     """Eq. (C5): nominal, and early with ``capture_after_early``; never late (a glide)."""
     m = make()
     ctx = PhaseContext(cfg=m.cfg, pattern=m.pattern)
-    ctx.events.append(StepEvent(step=3, kind=kind, t_s=1.0))
+    ctx.events.append(StepEvent(step=3, kind=Touchdown(kind), t_s=1.0))
     assert armed_by_touchdown(ctx, 3, after_early) is armed
     assert armed_by_touchdown(ctx, 2, after_early) is False  # another step's touchdown

@@ -39,6 +39,7 @@ from __future__ import annotations
 import math
 
 from eventwalk.config import EventConfig
+from eventwalk.filters import filter_gain, filtered_rate
 from eventwalk.types import GRAVITY
 
 XY = tuple[float, float]
@@ -65,8 +66,8 @@ class DcmFeedback:
         self.deadband = ev.dcm_deadband
         self.max_shift = ev.dcm_max_shift
         self.dt = dt
-        self._a_bias = min(dt / ev.dcm_bias_tau, 1.0)
-        self._a_rate = min(dt / ev.dcm_filter, 1.0)
+        self._a_bias = filter_gain(dt, ev.dcm_bias_tau)
+        self._a_rate = filter_gain(dt, ev.dcm_filter)
         self._bias: XY | None = None
         self._last: XY = (0.0, 0.0)
         self._rate: XY = (0.0, 0.0)
@@ -92,6 +93,6 @@ class DcmFeedback:
         ZMP shift."""
         bias += self._a_bias * (e - bias)
         e_h = e - bias
-        rate += self._a_rate * ((e_h - last) / self.dt - rate)
+        rate = filtered_rate(rate, e_h, last, self._a_rate, self.dt)
         shift = self.gain * deadzone(e_h + rate / self.omega, self.deadband)
         return bias, e_h, rate, min(max(shift, -self.max_shift), self.max_shift)

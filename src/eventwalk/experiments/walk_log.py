@@ -37,12 +37,13 @@ import numpy as np
 
 from eventwalk.records import CommandRecord, FloatArray, SensorRecord
 from eventwalk.robot.params import JOINT_NAMES
+from eventwalk.types import Touchdown
 
 if TYPE_CHECKING:
     from eventwalk.walking.telemetry import Telemetry
 
 PHASES = ("DSP", "SSP", "impact", "glide")
-EVENT_KINDS = ("", "nominal", "early", "late")
+EVENT_KINDS = ("", *(k.value for k in Touchdown))
 """``event`` column codes: 0 no event in that cycle, else the touchdown's kind."""
 _BASE = (
     "t", "phase", "step", "zmp_ref_x", "zmp_ref_y", "zmp_x", "zmp_y",

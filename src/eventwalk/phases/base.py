@@ -30,7 +30,7 @@ from eventwalk.config import RunConfig
 from eventwalk.planning.leg_reach import LegMargins
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
 from eventwalk.planning.support_limits import FootSupport
-from eventwalk.types import LEFT, SIDES, FloatArray, PhaseName, Side
+from eventwalk.types import LEFT, SIDES, FloatArray, PhaseName, Side, Touchdown
 
 Vec3 = tuple[float, float, float]
 
@@ -71,15 +71,16 @@ class Command(NamedTuple):
 
 @dataclass(slots=True)
 class StepEvent:
-    """How one step's touchdown went: ``kind`` is ``nominal``, ``early`` or ``late``."""
+    """How one step's touchdown went."""
 
     step: int
-    kind: str
+    kind: Touchdown
     t_s: float
     glide_s: float = 0.0
 
     def to_dict(self) -> dict[str, Any]:
-        return {"step": self.step, "kind": self.kind, "t_s": self.t_s, "glide_s": self.glide_s}
+        return {"step": self.step, "kind": str(self.kind), "t_s": self.t_s,
+                "glide_s": self.glide_s}
 
 
 @dataclass(slots=True)

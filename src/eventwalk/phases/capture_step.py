@@ -58,14 +58,15 @@ from __future__ import annotations
 import math
 
 from eventwalk.config import EventConfig
+from eventwalk.filters import filter_gain, filtered_rate
 from eventwalk.phases.base import PhaseContext
-from eventwalk.types import GRAVITY, LEFT, PhaseName
+from eventwalk.types import GRAVITY, LEFT, PhaseName, Touchdown
 
 
 def armed_by_touchdown(ctx: PhaseContext, step: int, after_early: bool) -> bool:
     """Eq. (C5): step ``step``'s touchdown was ``nominal`` (no event phase responded to it)
     or, if ``after_early``, ``early`` (the impact phase stopped the foot); not ``late``."""
-    kinds = ("nominal", "early") if after_early else ("nominal",)
+    kinds = (Touchdown.NOMINAL, Touchdown.EARLY) if after_early else (Touchdown.NOMINAL,)
     return any(e.step == step and e.kind in kinds for e in ctx.events)
 
 
@@ -110,11 +111,10 @@ class CaptureStep:
             self.origin, self.error, self.rate = e, (0.0, 0.0), (0.0, 0.0)
             return
         rel = (e[0] - self.origin[0], e[1] - self.origin[1])
-        a = min(self.dt / self.ev.capture_filter, 1.0)
-        self.rate = (
-            self.rate[0] + a * ((rel[0] - self.error[0]) / self.dt - self.rate[0]),
-            self.rate[1] + a * ((rel[1] - self.error[1]) / self.dt - self.rate[1]),
-        )
+        a, dt = filter_gain(self.dt, self.ev.capture_filter), self.dt
+        r, last = self.rate, self.error
+        self.rate = (filtered_rate(r[0], rel[0], last[0], a, dt),
+                     filtered_rate(r[1], rel[1], last[1], a, dt))
         self.error = rel
 
     def apply(self, ctx: PhaseContext, phase: PhaseName) -> bool:

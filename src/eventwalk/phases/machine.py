@@ -42,7 +42,7 @@ from eventwalk.phases.partial_foothold import PartialFoothold
 from eventwalk.phases.ssp import SSP
 from eventwalk.phases.stub import StubRelift
 from eventwalk.planning.pattern import PatternGenerator, PatternSample
-from eventwalk.types import PhaseName, Side
+from eventwalk.types import PhaseName, Side, Touchdown
 
 MAX_SWITCHES = 4
 """Phase switches allowed within one cycle (guards against a transition loop)."""
@@ -174,11 +174,11 @@ class PhaseMachine:
         info.touched = True
         window = self.cfg.events.nominal_window
         if ctx.t < info.t1 - window:
-            kind = "early"
+            kind = Touchdown.EARLY
         elif ctx.t > info.t1 + window:
-            kind = "late"
+            kind = Touchdown.LATE
         else:
-            kind = "nominal"
+            kind = Touchdown.NOMINAL
         event = StepEvent(step=info.step, kind=kind, t_s=ctx.t, glide_s=glide_s)
         ctx.events.append(event)
         ctx.events.sort(key=lambda e: e.step)
