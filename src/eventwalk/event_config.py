@@ -145,6 +145,10 @@ class EventConfig:
     capture_after_early: bool = True
     """Eq. C5 admits an early touchdown as well as a nominal one: only after a late one (a
     glide) is the next SSP left to the glide's response."""
+    capture_after_late: bool = True
+    """Eq. C5 admits a late touchdown too, for a CoM that lags along the walk only (the
+    foothold moves back, not sideways): after a glide whose foot landed further ahead than
+    the CoM's energy carries it."""
     capture_filter: Annotated[float, Range(0.001, 1.0, "s")] = 0.02
     """Time constant of the CoM error's rate filter [s]; the foothold moves from
     ``capture_settle + capture_filter`` into the SSP."""

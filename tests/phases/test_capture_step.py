@@ -28,13 +28,19 @@ def make(mode: str = "impact+glide", paper: bool = False, **events: float) -> Ph
     return make_machine(mode, paper=paper, **events)
 
 
-def walk(m: PhaseMachine, step: int, com_error, zmp_error) -> list[np.ndarray]:
+def walk(
+    m: PhaseMachine, step: int, com_error, zmp_error, touchdown: Touchdown | None = None
+) -> list[np.ndarray]:
     """Drive the machine to the end of SSP ``step``; in that SSP feed the scripted errors
-    (functions of the time into the SSP). Returns the footholds after it."""
+    (functions of the time into the SSP), and (``touchdown``) record its stance foot's
+    touchdown as that kind. Returns the footholds after it."""
     seg = next(s for s in m.pattern.timeline.segments if s.kind == "SSP" and s.step == step)
     t = 0.0
     while t < seg.t1 - 2 * DT:
         now = m.pattern.timeline.segment_at(t)
+        if now is seg and touchdown is not None:
+            for e in m.ctx.events:
+                e.kind = touchdown if e.step == step - 1 else e.kind
         contact = {Side.LEFT: True, Side.RIGHT: True}
         if now.kind == "SSP" and now.swing is not None:
             contact[now.swing] = False
@@ -136,14 +142,52 @@ def test_a_drift_within_the_deadband_moves_nothing_sideways() -> None:
         np.testing.assert_allclose(a, b, atol=1e-15)
 
 
-@pytest.mark.parametrize(("kind", "after_early", "armed"), [
-    ("nominal", False, True), ("early", False, False), ("late", False, False),
-    ("nominal", True, True), ("early", True, True), ("late", True, False),
+@pytest.mark.parametrize(("kind", "after_early", "after_late", "armed"), [
+    ("nominal", False, False, True), ("early", False, False, False),
+    ("late", False, False, False), ("nominal", True, False, True), ("early", True, False, True),
+    ("late", True, False, False), ("late", False, True, True), ("early", False, True, False),
 ])
-def test_which_touchdowns_arm_the_capture_step(kind: str, after_early: bool, armed: bool) -> None:
-    """Eq. (C5): nominal, and early with ``capture_after_early``; never late (a glide)."""
+def test_which_touchdowns_arm_the_capture_step(
+    kind: str, after_early: bool, after_late: bool, armed: bool
+) -> None:
+    """Eq. (C5): nominal, early with ``capture_after_early``, late with
+    ``capture_after_late``."""
     m = make()
     ctx = PhaseContext(cfg=m.cfg, pattern=m.pattern)
     ctx.events.append(StepEvent(step=3, kind=Touchdown(kind), t_s=1.0))
-    assert armed_by_touchdown(ctx, 3, after_early) is armed
-    assert armed_by_touchdown(ctx, 2, after_early) is False  # another step's touchdown
+    assert armed_by_touchdown(ctx, 3, after_early, after_late) is armed
+    assert armed_by_touchdown(ctx, 2, after_early, after_late) is False  # another step's
+
+
+def lagging(tau: float) -> tuple[float, float]:
+    """The CoM falls behind the command at 0.3 m/s from 0.1 s into the SSP."""
+    return (-0.3 * max(tau - 0.1, 0.0), 0.0)
+
+
+def zmp_ahead(tau: float) -> tuple[float, float]:
+    return (0.06, 0.0)  # the measured ZMP 6 cm ahead of its reference
+
+
+@pytest.mark.parametrize("after_late", [True, False])
+def test_after_a_late_touchdown_a_lagging_com_moves_the_foothold_back(after_late: bool) -> None:
+    """Eq. (C5) with ``capture_after_late``: after a glide, back along the walk only."""
+    base = [f.pos.copy() for f in make().pattern.footsteps]
+    after = walk(make(capture_after_late=after_late), 2, lagging, zmp_ahead, Touchdown.LATE)
+    shift = after[2] - base[2]
+    if after_late:
+        assert -0.15 - 1e-12 <= shift[0] < -0.05 and shift[1] == pytest.approx(0.0)
+    else:
+        np.testing.assert_allclose(shift, 0.0, atol=1e-15)
+
+
+@pytest.mark.parametrize("drift", ["forward", "sideways"])
+def test_after_a_late_touchdown_nothing_else_moves_it(drift: str) -> None:
+    m = make()
+    base = [f.pos.copy() for f in m.pattern.footsteps]
+    if drift == "forward":
+        after = walk(m, 2, falling_forward, zmp_stuck, Touchdown.LATE)
+    else:
+        _, com = drifting_outwards(m, 2)
+        after = walk(m, 2, com, lambda tau: (0.0, 0.0), Touchdown.LATE)
+    for a, b in zip(after, base, strict=True):
+        np.testing.assert_allclose(a, b, atol=1e-15)

@@ -34,7 +34,11 @@ linear inverted pendulum's divergent component of motion (DCM, "capture point"),
   ``capture_after_early``, ``early`` (C5): a heel on an edge lands on time, a foot on a
   tile's edge early. After a late contact the glide has already answered, and the CoM's
   error in the next SSP is its transient, which the stabilizer absorbs (measured: with
-  captures after glides, the obstacle scenario falls at 5-6.5 cm).
+  captures after glides, the obstacle scenario falls at 5-6.5 cm); except, with
+  ``capture_after_late``, a CoM that lags along the walk (``e_xi,x < 0``, the foothold
+  moves back only, and not sideways): the glide's foothold rule (eqs. 7-9, with its
+  heuristic ``k``) may put the foot further ahead than the CoM's energy carries it, and a
+  CoM that stalls over the new stance foot's heel leaves the stabilizer no ZMP behind it.
 
 Then, up to ``capture_until`` of the SSP, the running step's foothold and every later one
 move towards ``d`` (per axis, only growing, at most ``capture_speed`` fast and at most
@@ -63,10 +67,15 @@ from eventwalk.phases.base import PhaseContext
 from eventwalk.types import GRAVITY, LEFT, PhaseName, Touchdown
 
 
-def armed_by_touchdown(ctx: PhaseContext, step: int, after_early: bool) -> bool:
-    """Eq. (C5): step ``step``'s touchdown was ``nominal`` (no event phase responded to it)
-    or, if ``after_early``, ``early`` (the impact phase stopped the foot); not ``late``."""
-    kinds = (Touchdown.NOMINAL, Touchdown.EARLY) if after_early else (Touchdown.NOMINAL,)
+def armed_by_touchdown(
+    ctx: PhaseContext, step: int, after_early: bool, after_late: bool = False
+) -> bool:
+    """Eq. (C5): step ``step``'s touchdown was ``nominal`` (no event phase responded to it),
+    or ``early`` if ``after_early`` (the impact phase stopped the foot), or ``late`` if
+    ``after_late`` (a glide; then for a lagging CoM only, :class:`CaptureStep`)."""
+    kinds = [Touchdown.NOMINAL]
+    kinds += [Touchdown.EARLY] if after_early else []
+    kinds += [Touchdown.LATE] if after_late else []
     return any(e.step == step and e.kind in kinds for e in ctx.events)
 
 
@@ -99,6 +108,8 @@ class CaptureStep:
         earliest on both axes."""
         self.armed = False
         """The stance foot of the running step touched down as eq. (C5) asks."""
+        self.lag_only = False
+        """It touched down late: only a CoM lagging along the walk moves the foothold."""
 
     def dcm_error(self) -> tuple[float, float]:
         """Eq. (C2) of the latest error."""
@@ -128,7 +139,10 @@ class CaptureStep:
         if cur.step != self.step:
             self.step, self.shift, self.unplanned, self.origin = cur.step, [0.0, 0.0], 0.0, None
             self.saturated = [0.0, 0.0]
-            self.armed = armed_by_touchdown(ctx, cur.step - 1, ev.capture_after_early)
+            self.armed = armed_by_touchdown(ctx, cur.step - 1, ev.capture_after_early,
+                                            ev.capture_after_late)
+            self.lag_only = self.armed and not armed_by_touchdown(
+                ctx, cur.step - 1, ev.capture_after_early)
         if not self.armed:
             return False
         t_in = ctx.t - cur.t0
@@ -142,6 +156,8 @@ class CaptureStep:
         for i in (0, 1):  # eq. (C4): the ZMP is pinned on the wrong side of its reference
             lags = xi[i] * z_err[i] < 0.0 and abs(z_err[i]) > ev.capture_zmp_error
             lags = lags or (i == 1 and ev.capture_sideways)  # (C4y): sideways, e_xi alone
+            if self.lag_only and (i == 1 or xi[0] >= 0.0):  # (C5) after a late touchdown
+                lags = False
             self.saturated[i] = self.saturated[i] + self.dt if lags else 0.0
         limit = (ev.capture_max_x, ev.capture_max_y)
         max_step = ev.capture_speed * self.dt
