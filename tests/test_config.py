@@ -120,9 +120,9 @@ def test_digest_of_the_defaults_is_unchanged() -> None:
     # the store keys runs by this digest: a default changed on purpose changes it (and the
     # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper;
     # the ankle conform, the edge hold, the glide from the estimated CoM, the heel lift, the
-    # experimental F/T inertia switch, the capture step's two triggers and the DCM feedback
+    # experimental F/T inertia switch, the capture step's triggers and the DCM feedback
     # changed it)
-    assert RunConfig().digest() == "a487231c62b9543f"
+    assert RunConfig().digest() == "1c655158478b037f"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

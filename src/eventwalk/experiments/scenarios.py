@@ -57,8 +57,8 @@ SCENARIOS = ("platform", "obstacle")
 
 FAILURE_KINDS = ("fall", "joint_limit")
 
-_RUN_CODE = ("config.py", "event_config.py", "jit.py", "records.py", "types.py", "control",
-             "phases", "planning", "robot", "sim", "walking", "experiments/walk.py",
+_RUN_CODE = ("config.py", "event_config.py", "filters.py", "jit.py", "records.py", "types.py",
+             "control", "phases", "planning", "robot", "sim", "walking", "experiments/walk.py",
              "experiments/scenarios.py")
 """The package's sources that determine a run (the rest only reports on runs)."""
 
