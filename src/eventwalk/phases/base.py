@@ -160,6 +160,10 @@ class PhaseContext:
     last: Command | None = None
     replanned_step: int = 0
 
+    def touchdown(self, step: int) -> Touchdown | None:
+        """How step ``step``'s touchdown came (its record: one per step), ``None`` before it."""
+        return next((e.kind for e in self.events if e.step == step), None)
+
     def swing_touching(self) -> bool:
         """The swing foot of the running step is in contact past the lift-off share."""
         cur = self.current

@@ -73,10 +73,9 @@ def armed_by_touchdown(
     """Eq. (C5): step ``step``'s touchdown was ``nominal`` (no event phase responded to it),
     or ``early`` if ``after_early`` (the impact phase stopped the foot), or ``late`` if
     ``after_late`` (a glide; then for a lagging CoM only, :class:`CaptureStep`)."""
-    kinds = [Touchdown.NOMINAL]
-    kinds += [Touchdown.EARLY] if after_early else []
-    kinds += [Touchdown.LATE] if after_late else []
-    return any(e.step == step and e.kind in kinds for e in ctx.events)
+    kind = ctx.touchdown(step)
+    return (kind == Touchdown.NOMINAL or (after_early and kind == Touchdown.EARLY)
+            or (after_late and kind == Touchdown.LATE))
 
 
 def capture_target(xi: float, t_left: float, omega: float, deadband: float) -> float:
@@ -141,8 +140,7 @@ class CaptureStep:
             self.saturated = [0.0, 0.0]
             self.armed = armed_by_touchdown(ctx, cur.step - 1, ev.capture_after_early,
                                             ev.capture_after_late)
-            self.lag_only = self.armed and not armed_by_touchdown(
-                ctx, cur.step - 1, ev.capture_after_early)
+            self.lag_only = self.armed and ctx.touchdown(cur.step - 1) == Touchdown.LATE
         if not self.armed:
             return False
         t_in = ctx.t - cur.t0

@@ -68,7 +68,7 @@ class EdgeHold:
         if seg.kind != "DSP" or seg.step == self.step or not 1 <= seg.step < tl.n_steps:
             return False
         placed = seg.step - 1
-        if not any(e.step == placed and e.kind == Touchdown.EARLY for e in ctx.events):
+        if ctx.touchdown(placed) != Touchdown.EARLY:
             return False
         fs = ctx.pattern.footsteps
         below = float(fs[placed - 1].pos[2]) if placed >= 1 else tl.base_height
