@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 
 from eventwalk.control import ik, leg_fk
-from eventwalk.control.toe_off import ToeOff
+from eventwalk.control.kinematics import rpy_to_matrix
+from eventwalk.control.toe_off import ACCEPT, TOE_OFF_MARGIN, ToeOff
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
 from eventwalk.types import LEFT, RIGHT, Side
 
@@ -89,3 +92,50 @@ def test_a_leg_within_reach_needs_no_reach_pitch() -> None:
     res = ik.solve(P, BODY, I9, left, I9, right, I9)
     assert not toe_off.needs_reach(res, LEFT)
     assert toe_off.reach_pitch(LEFT, BODY, left) == 0.0
+
+
+def toes_up(deg: float) -> tuple[float, ...]:
+    """A sole target pitched toes-up by ``deg`` (the ankle must flex that much more)."""
+    return tuple(rpy_to_matrix(0.0, -math.radians(deg), 0.0).ravel())
+
+
+@pytest.mark.parametrize("deg", [10.0, 15.0, 20.0])
+def test_an_ankle_the_ik_clipped_still_reaches_the_margin(deg: float) -> None:
+    # a trailing foot 0.3 m behind, its sole pitched toes-up: the IK clips the ankle at its
+    # software limit, so the first deficit (3 deg) understates the need (16-28 deg): four
+    # such steps, as before eq. (S2), fell short
+    toe_off = ToeOff(P)
+    left, right = feet(LEFT, 0.3)
+    rot = toes_up(deg)
+    res = ik.solve(P, BODY, I9, left, rot, right, I9)
+    ankle = IDX["l_ankle_pitch"]
+    assert res.limited_joints == ("l_ankle_pitch",)
+    assert res.q[ankle] == pytest.approx(toe_off.ankle_clip)
+    out = toe_off.solve(res, LEFT, BODY, left, rot, right, I9)
+    assert not out.limited
+    assert toe_off.ankle_min - 1e-3 <= out.q[ankle] <= toe_off.ankle_min + ACCEPT
+    assert -out.q[IDX["l_toe"]] > math.radians(deg)  # more than the sole's own pitch
+
+
+def test_the_toe_off_stays_in_range_where_the_ik_starts_to_clip() -> None:
+    # the trailing foot moves back 5 mm at a time through the point where the IK first
+    # clips its ankle and on to where four 3-deg steps no longer lift it out of the clip:
+    # no solution is clipped, and the toe-off never jumps by more than the ankle's margin
+    # (where the plain steps stop sufficing, eq. S2 of control/limit_search.py)
+    toe_off = ToeOff(P)
+    rot = toes_up(10.0)
+    thetas, clipped = [], []
+    for behind in np.arange(0.0, 0.35, 0.005):
+        left, right = feet(LEFT, float(behind))
+        res = ik.solve(P, BODY, I9, left, rot, right, I9)
+        clipped.append(res.limited)
+        out = res
+        if toe_off.needed(res, LEFT):
+            out = toe_off.solve(res, LEFT, BODY, left, rot, right, I9)
+        assert not out.limited
+        thetas.append(-float(out.q[IDX["l_toe"]]))
+    assert not clipped[0] and clipped[-1]  # the sweep crosses the clip
+    assert max(thetas) > math.radians(15.0)  # past four 3-deg steps
+    jumps = np.abs(np.diff(thetas))
+    assert max(jumps) < TOE_OFF_MARGIN + math.radians(1.0)
+    assert np.sum(jumps > math.radians(1.0)) == 1  # one step of the margin, else smooth

@@ -10,7 +10,9 @@ returns to zero. Continuous in ``theta``. Rotating the foot about the toe axis p
     shift = (toe_x (1 - cos theta) + h sin theta, 0, toe_x sin theta + h (cos theta - 1)).
 
 The ankle's deficit adds to ``theta`` each iteration (the leg changes little between
-solves).
+solves, so ``d q_ankle / d theta`` is close to 1), and where the IK clipped the ankle, so
+that its deficit is only a lower bound, the step at least doubles (eqs. S1-S2 of
+:mod:`~eventwalk.control.limit_search`).
 
 Beyond the paper (``events.heel_lift``, the event-based modes): the same rotation when a
 leg would stretch past its reach (:meth:`ToeOff.reach_pitch`). With the hip at ``h_p`` and
@@ -33,6 +35,7 @@ import numpy as np
 
 from eventwalk.control import ik
 from eventwalk.control.kinematics import Rows9, rpy_to_matrix
+from eventwalk.control.limit_search import smallest_enough
 from eventwalk.planning.leg_reach import hip_ankle_distance
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
 from eventwalk.types import LEFT, SIDES, Side
@@ -42,6 +45,8 @@ TOE_OFF_MARGIN = math.radians(3.0)
 TOE_OFF_MAX = math.radians(40.0)
 """Largest toe-off pitch (inside the toe joint's software range)."""
 TOE_OFF_ITERATIONS = 4
+ACCEPT = math.radians(0.1)
+"""A toe-off that leaves the ankle at most this far inside the margin is taken as it is."""
 REACH_KNEE_MARGIN = math.radians(2.0)
 """Eq. (H1) keeps a leg's knee this far inside its software range (beyond the paper)."""
 REACH_ITERATIONS = 4
@@ -62,6 +67,8 @@ class ToeOff:
         """Solves at most (the ankle's deficit shrinks by about half per solve)."""
         self.ankle_min = params.software_range("r_ankle_pitch")[0] + TOE_OFF_MARGIN
         """The swing ankle's smallest pitch without toe-off [rad]."""
+        self.ankle_clip = params.software_range("r_ankle_pitch")[0]
+        """The IK clips the ankle here [rad]."""
         self.knee_min = max(params.software_range("r_knee")[0], 0.0) + REACH_KNEE_MARGIN
         """The knee's smallest flexion eq. (H1) keeps [rad]."""
         self.reach = hip_ankle_distance(params, self.knee_min)
@@ -134,11 +141,7 @@ class ToeOff:
 
         if theta > 0.0:
             res = pitched(theta)
-        for _ in range(self.iterations):
-            if theta > 0.0 and (float(res.q[i]) >= lo - 1e-9 or theta >= TOE_OFF_MAX):
-                break  # (with theta0 = 0 the caller found the ankle short of its range)
-            theta = min(theta + lo - float(res.q[i]), TOE_OFF_MAX)
-            res = pitched(theta)
-            if float(res.q[i]) >= lo - 1e-9 or theta >= TOE_OFF_MAX:
-                break
-        return res
+        return smallest_enough(
+            pitched, i, res, theta, lo, self.ankle_clip, TOE_OFF_MAX, self.iterations,
+            accept=ACCEPT,
+        )[1]
