@@ -122,7 +122,7 @@ def test_digest_of_the_defaults_is_unchanged() -> None:
     # the ankle conform, the edge hold, the glide from the estimated CoM, the heel lift, the
     # experimental F/T inertia switch, the capture step's triggers and the DCM feedback
     # changed it)
-    assert RunConfig().digest() == "1c655158478b037f"
+    assert RunConfig().digest() == "d707b05c7bb727a6"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

@@ -195,6 +195,11 @@ class EventConfig:
     SSP, the rear foot in a DSP, the stance foot in a glide (a trailing foot below a body over
     a higher foot, a stance foot whose CoG runs over its toe); event-based modes only (the
     height mode has its own heel lift)."""
+    stance_hold: bool = True
+    """Beyond the paper: a stance ankle that the plan would flex past its software range holds
+    the upper body's target back along the walk instead of being clipped (eq. H2 of
+    control/stance_hold.py; a CoG that lags its plan over a stance foot); event-based modes
+    only."""
 
     dcm_feedback: bool = True
     """Beyond the paper: the stabilizer moves the ZMP reference by ``dcm_gain`` times the

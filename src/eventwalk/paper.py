@@ -34,6 +34,7 @@ BEYOND_PAPER: tuple[str, ...] = (
     "events.glide_estimated_com",
     "events.edge_hold",
     "events.heel_lift",
+    "events.stance_hold",
     "events.ft_inertia",
     "events.partial_foothold",
     "events.glide_deadband",

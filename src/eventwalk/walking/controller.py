@@ -17,6 +17,8 @@ records (the cycle's state between cycles is the controller's, assigned only in
                  -> leg targets        LegTargets      body and ankle poses (the pattern's,
                                                        then with the offsets)
                  -> leg IK             IKResult        closed form, toe-off
+                 -> stance hold        Vec3, IKResult  a stance ankle at its limit holds the
+                                                       body back (beyond the paper)
                  -> CoM matching       ComMatch        the body position's CoM correction
                  -> feedforward        FloatArray      nominal joint velocity
                  -> CommandRecord, Telemetry
@@ -51,6 +53,7 @@ from eventwalk.control.stabilizer import (
     FootOffsets,
     Stabilizer,
 )
+from eventwalk.control.stance_hold import StanceHold
 from eventwalk.control.swing_descent import SwingDescent
 from eventwalk.control.swing_height import SwingHeightFeedback
 from eventwalk.control.toe_off import ToeOff
@@ -173,6 +176,9 @@ class WalkingController:
         self._toe_off = ToeOff(p) if self.reach is None else ToeOff(p, HEEL_LIFT_ITERATIONS)
         self._knee_lo = p.software_range("l_knee")[0]
         self._reach_lift = ev.heel_lift and cfg.impact_enabled and self.reach is None
+        self._stance_hold = (
+            StanceHold(p) if ev.stance_hold and cfg.impact_enabled else None
+        )  # beyond the paper: a stance ankle at its limit holds the body back (eq. H2)
         """Beyond the paper: eq. (H1)'s heel lift (the height mode has its own)."""
         # the state carried from one cycle to the next (assigned in ``step`` only)
         self.com_correction: Vec3 = (0.0, 0.0, 0.0)
@@ -223,11 +229,11 @@ class WalkingController:
         cmd = self._lower_body(cmd)
         nominal = self._leg_targets(cmd)
         targets = offset_targets(nominal, offsets)
-        sol = self._solve_legs(cmd, targets)
-        com = self._match_com(cmd, targets.body, sol.q)
+        body, sol = self._hold_stance(cmd, targets, self._solve_legs(cmd, targets))
+        com = self._match_com(cmd, body, sol.q)
         qd = self._feedforward(cmd, nominal)
-        # the state for the next cycle
-        self.com_correction = com.correction
+        # the state for the next cycle (a held body keeps the correction: eq. H2)
+        self.com_correction = com.correction if body == targets.body else self.com_correction
         self._q_last = sol.q
         self.joint_limit |= sol.limited
         self.limited_joints.update(sol.limited_joints)
@@ -370,6 +376,23 @@ class WalkingController:
         elif self.reach is not None or self._reach_lift:
             res = self._heel_lift(cmd, res, x)
         return res
+
+    def _hold_stance(
+        self, cmd: Command, x: LegTargets, res: ik.IKResult
+    ) -> tuple[Vec3, ik.IKResult]:
+        """The body and the leg IK (``res``: of ``x``) with, in single support, the body held
+        back as far as the stance ankle needs (eq. H2,
+        :class:`~eventwalk.control.stance_hold.StanceHold`)."""
+        sw = cmd.swing
+        if self._stance_hold is None or sw is None or not self._stance_hold.clipped(res, sw.other):
+            return x.body, res
+        b0, b1, b2 = x.body
+
+        def held(s: float) -> ik.IKResult:
+            return self._solve_legs(cmd, x._replace(body=(b0 - s, b1, b2)))
+
+        s, res = self._stance_hold.solve(held, res, sw.other)
+        return (b0 - s, b1, b2), res
 
     def _lift_needed(self, res: ik.IKResult, foot: Side) -> bool:
         """``foot``'s ankle nears its limit, or (``events.heel_lift``) its leg its reach."""
