@@ -260,6 +260,39 @@ def test_a_rear_leg_out_of_reach_lifts_its_heel_in_the_event_modes(mode: str) ->
         assert knee == pytest.approx(ToeOff(RobotParams()).knee_min, abs=1e-3)
 
 
+def _stance_ahead(mode: str, stance_hold: bool) -> tuple[float, float, bool]:
+    """The leg IK of an SSP on the right foot whose CoG the plan puts 12 cm ahead of it and
+    low (the stance ankle past its dorsiflexion limit): the body's shift along x, the right
+    ankle's pitch and whether a joint was clipped."""
+    ev = dataclasses.replace(RunConfig().events, stance_hold=stance_hold)
+    ctl = WalkingController(RunConfig(mode=mode, gait=GAIT, events=ev))
+    cmd = Command(
+        PhaseName.SSP, 1, np.array([0.0, -0.095]), np.array([0.12, 0.0, 0.90]), np.zeros(3),
+        np.zeros(3), np.array([0.45, 0.095, 0.08]), np.array([0.0, -0.095, 0.0]), 0.0,
+        False, True, Side.LEFT,
+    )  # fmt: skip
+    targets = ctl._leg_targets(cmd)
+    body, sol = ctl._hold_stance(cmd, targets, ctl._solve_legs(cmd, targets))
+    assert body[1:] == targets.body[1:]
+    return body[0] - targets.body[0], float(sol.q[JOINT_NAMES.index("r_ankle_pitch")]), sol.limited
+
+
+@pytest.mark.parametrize("mode", ["normal", "impact", "impact+glide"])
+def test_a_stance_ankle_at_its_limit_holds_the_body_back_in_the_event_modes(mode: str) -> None:
+    # eq. (H2) of control/stance_hold.py (events.stance_hold): the body's target moves back
+    # instead of the stance ankle being clipped; not with the switch off, nor in the
+    # clock-timed mode
+    clip = RobotParams().software_range("r_ankle_pitch")[0]
+    off = _stance_ahead(mode, False)
+    assert off == (0.0, pytest.approx(clip), True)
+    shift, ankle, limited = _stance_ahead(mode, True)
+    if mode == "normal":
+        assert (shift, ankle, limited) == off
+    else:
+        assert -0.15 < shift < -0.01 and not limited
+        assert ankle == pytest.approx(clip, abs=0.003) and ankle > clip
+
+
 def _stage_of(ctl: WalkingController, switch: str) -> object:
     """The stage that ``events.<switch>`` adds to the controller (``None``: not built)."""
     return ctl.contacts.inertia if switch == "ft_inertia" else ctl.dcm
