@@ -7,10 +7,10 @@ toe-first, a glide whose foothold the CoG's energy did not reach), the plan runs
 the stance foot, and the stance ankle would flex further than its software range allows.
 The IK then clips the ankle: the leg's other joints are those of the unclipped solution, so
 the foot turns against the shank by the deficit and, flat on the ground, tilts the body
-back by as much; and on the robot a joint at its software limit ends the walk. Measured at
-the end of issue 9 (seeds 0 and 1, 40 courses per family): 4 of the 7 `impact+glide`
-joint-limit failures were a stance ankle at its limit in the SSP, the CoG 9-17 cm behind
-its plan and the body pitched back 6-11 deg.
+back by as much; and on the robot a joint at its software limit ends the walk. Measured
+before this stage (``eventwalk bench --courses 40``, seeds 0 and 1): 5 of the 7
+``impact+glide`` joint-limit failures were a stance ankle at its limit in the SSP, the CoG
+9-17 cm behind its plan and the body pitched back 6-11 deg (docs/robustness.md section 11).
 
 Instead, the body's target moves back along the walk (``-x``) by the smallest ``s >= 0`` that
 keeps the stance ankle's pitch ``q_a`` inside its range:
