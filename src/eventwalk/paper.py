@@ -8,13 +8,16 @@ field name. :func:`paper_config` turns them all off: the ``--paper`` flag of ``w
 The switches (issue 9, part 2; docs/robustness.md): on by default ``events.capture_step``
 (footholds follow the measured DCM), ``events.stub_relift`` (a stubbed swing foot lifted
 over what it touched), ``events.ankle_conform`` (a standing foot keeps the tilt its ankle
-admittance finds on tilted support) and ``events.edge_hold`` (after an early touchdown on
+admittance finds on tilted support), ``events.glide_estimated_com`` (the glide's foothold
+rule takes the estimated CoG, eq. 8a), ``events.edge_hold`` (after an early touchdown on
 the front of a sole, the ZMP kept there and the DSP extended), ``events.heel_lift`` (a
-leg out of reach stands on its toe) and ``events.dcm_feedback`` (the stabilizer's ZMP
-follows the measured DCM); experimental and off by
-default until the benchmark shows them better than the paper on today's controller:
-``events.glide_deadband`` (the glide's foothold response weighted by the descent found)
-and ``events.partial_foothold`` (the ZMP kept on the part of a sole that carries load).
+leg out of reach stands on its toe), ``events.stance_hold`` (a stance ankle the plan would
+flex past its range holds the body back, eq. H2) and ``events.dcm_feedback`` (the
+stabilizer's ZMP follows the measured DCM); experimental and off by default until the
+benchmark shows them better than the paper on today's controller:
+``events.glide_deadband`` (the glide's foothold response weighted by the descent found),
+``events.partial_foothold`` (the ZMP kept on the part of a sole that carries load) and
+``events.ft_inertia`` (the F/T force without the foot's inertia, eq. F1).
 The reproduction's own engineering choices (e.g. ``events.glide_lateral``, which applies
 the paper's own frontal-plane statement) are not on the list: they are part of the paper's
 controller here.
