@@ -10,20 +10,27 @@ import matplotlib
 import pytest
 
 from eventwalk.experiments.bench import BenchRuns
-from eventwalk.experiments.bench_report import bench_json, bench_markdown, write_outputs
+from eventwalk.experiments.bench_report import (
+    bench_json,
+    bench_markdown,
+    failure_label,
+    write_outputs,
+)
 
 MODE_KEYS = ["courses", "succeeded", "rate", "ci95", "falls", "joint_limits",
              "median_max_pitch_deg"]
 
 
 def _run(family: str, seed: int, mode: str, fell: bool = False, limit: bool = False,
-         short: bool = False, pitch: float = 1.0) -> dict[str, Any]:
+         short: bool = False, pitch: float = 1.0, roll: float | None = None
+         ) -> dict[str, Any]:
     return {"family": family, "course_seed": seed, "mode": mode, "difficulty_m": 0.01 * seed,
             "fell": fell, "joint_limit": limit, "success": not (fell or limit or short),
             "failure": "fall" if fell else "joint_limit" if limit else None,
             "steps_completed": 5 if short else 8, "planned_steps": 8,
-            "max_abs_pitch_deg": pitch, "max_abs_roll_deg": pitch / 2, "failure_detail": None,
-            "failure_joint": None}
+            "max_abs_pitch_deg": pitch,
+            "max_abs_roll_deg": pitch / 2 if roll is None else roll,
+            "failure_detail": None, "failure_joint": None}
 
 
 RUNS = BenchRuns(
@@ -71,6 +78,20 @@ def test_markdown_table_and_failed_courses() -> None:
                                                          for r in RUNS.results)})
     assert ("CPU time of the runs (of 16 that record it): 48 s, 3.00 s per run; on 2 idle "
             "cores the 16 runs take about 0.4 min.") in bench_markdown(timed, 1.0, "c", "b.png")
+
+
+def test_a_fall_is_sideways_when_its_roll_exceeds_its_pitch() -> None:
+    assert failure_label(_run("drop", 1, "normal", fell=True, pitch=45.0, roll=12.0)) == "fall"
+    assert failure_label(_run("drop", 1, "normal", fell=True, pitch=12.0, roll=45.0)) == (
+        "fall sideways")
+    assert failure_label(_run("drop", 1, "normal", fell=True, pitch=20.0, roll=20.0)) == "fall"
+    assert failure_label(_run("drop", 1, "normal", limit=True, pitch=1.0, roll=9.0)) == (
+        "joint_limit")  # only a fall has a direction
+    assert failure_label(_run("drop", 1, "normal", short=True)) == "steps"
+    sideways = BenchRuns(**{**RUNS.__dict__, "results": (
+        _run("drop", 1, "normal", fell=True, pitch=10.0, roll=44.0), *RUNS.results[1:])})
+    md = bench_markdown(sideways, 1.0, "c", "b.png")
+    assert "- drop, normal: 1 (1.0 cm, fall sideways), 2 (2.0 cm, fall)," in md
 
 
 def test_outputs_and_the_backend_is_left_alone(tmp_path: Path) -> None:

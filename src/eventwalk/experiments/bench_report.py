@@ -13,7 +13,7 @@ from __future__ import annotations
 import csv
 import json
 import statistics
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -97,6 +97,16 @@ def _cpu_line(runs: BenchRuns) -> list[str]:
             f"runs take about {sum(cpu) / len(cpu) * len(runs.results) / 2 / 60:.1f} min.", ""]
 
 
+def failure_label(run: Mapping[str, Any]) -> str:
+    """How a failed run ended, for the list of failed courses: ``fall`` (``fall
+    sideways`` when its largest roll exceeds its largest pitch), ``joint_limit``, or
+    ``steps`` (cut short with neither)."""
+    failure = run["failure"] or "steps"
+    if failure == "fall" and run["max_abs_roll_deg"] > run["max_abs_pitch_deg"]:
+        return "fall sideways"
+    return str(failure)
+
+
 def bench_markdown(runs: BenchRuns, wall_time_s: float, command: str, figure: str) -> str:
     """``bench.md``: the table per family and mode, and the failed courses to replay."""
     stats = bench_stats(runs)
@@ -128,13 +138,14 @@ def bench_markdown(runs: BenchRuns, wall_time_s: float, command: str, figure: st
             )
     lines += ["", f"![success against difficulty]({figure})", "", "## Failed courses", "",
               "Replay one: `eventwalk bench --export FAMILY SEED course.toml` then "
-              "`eventwalk walk --terrain course.toml --mode MODE --json walk.json`.", ""]
+              "`eventwalk walk --terrain course.toml --mode MODE --json walk.json`. A fall "
+              "is sideways when the walk's largest roll exceeds its largest pitch.", ""]
     for f in runs.families:
         for m in runs.modes:
             bad = [r for r in _select(runs, f, m) if not r["success"]]
             if bad:
                 txt = ", ".join(f"{r['course_seed']} ({100 * r['difficulty_m']:.1f} cm, "
-                                f"{r['failure'] or 'steps'})" for r in bad)
+                                f"{failure_label(r)})" for r in bad)
                 lines.append(f"- {f}, {m}: {txt}")
     return "\n".join(lines) + "\n"
 
