@@ -31,6 +31,12 @@ from collections.abc import Callable
 from eventwalk.control import ik
 
 
+def at_clip(q: float, clip: float) -> bool:
+    """The IK clipped a joint at ``q`` to its lower bound ``clip`` (then its deficit is only
+    a lower bound)."""
+    return q <= clip + 1e-12
+
+
 def smallest_enough(
     solve: Callable[[float], ik.IKResult], joint: int, res: ik.IKResult, x: float,
     target: float, clip: float, x_max: float, iterations: int, *, slope: float = 1.0,
@@ -53,7 +59,7 @@ def smallest_enough(
     best: ik.IKResult | None = None  # the solve of the smallest x found enough
     for n in range(n_plain + 2 * iterations):
         q = float(res.q[joint])
-        clipped = q <= clip + 1e-12  # then its deficit is only a lower bound
+        clipped = at_clip(q, clip)
         if q >= target - 1e-9 and x > 0.0:
             if not rescue or q <= target + accept:
                 break
@@ -75,6 +81,6 @@ def smallest_enough(
             if best is not None and x >= enough:
                 x = 0.5 * (short + enough)
         res = solve(x)
-    if best is not None and float(res.q[joint]) <= clip + 1e-12:
+    if best is not None and at_clip(float(res.q[joint]), clip):
         return enough, best
     return x, res

@@ -34,7 +34,7 @@ import math
 from collections.abc import Callable
 
 from eventwalk.control import ik
-from eventwalk.control.limit_search import smallest_enough
+from eventwalk.control.limit_search import at_clip, smallest_enough
 from eventwalk.robot.params import JOINT_NAMES, RobotParams
 from eventwalk.types import SIDES, Side
 
@@ -61,7 +61,7 @@ class StanceHold:
 
     def clipped(self, res: ik.IKResult, stance: Side) -> bool:
         """The IK clipped the ``stance`` ankle's dorsiflexion."""
-        return float(res.q[_ANKLE_PITCH[stance]]) <= self.clip + 1e-12
+        return at_clip(float(res.q[_ANKLE_PITCH[stance]]), self.clip)
 
     def solve(
         self, solve_back: Callable[[float], ik.IKResult], res: ik.IKResult, stance: Side

@@ -176,10 +176,11 @@ class WalkingController:
         self._toe_off = ToeOff(p) if self.reach is None else ToeOff(p, HEEL_LIFT_ITERATIONS)
         self._knee_lo = p.software_range("l_knee")[0]
         self._reach_lift = ev.heel_lift and cfg.impact_enabled and self.reach is None
+        """Beyond the paper: eq. (H1)'s heel lift (the height mode has its own)."""
         self._stance_hold = (
             StanceHold(p) if ev.stance_hold and cfg.impact_enabled else None
-        )  # beyond the paper: a stance ankle at its limit holds the body back (eq. H2)
-        """Beyond the paper: eq. (H1)'s heel lift (the height mode has its own)."""
+        )
+        """Beyond the paper: a stance ankle at its limit holds the body back (eq. H2)."""
         # the state carried from one cycle to the next (assigned in ``step`` only)
         self.com_correction: Vec3 = (0.0, 0.0, 0.0)
         self.joint_limit = False
