@@ -89,6 +89,12 @@ class EventConfig:
     conform_share: Annotated[float, Range(0.0, 1.0)] = 0.95
     """Planned load share from which a foot counts as standing alone in eq. (A1) (in double
     support the CoP runs off its reference on flat ground too)."""
+    conform_edge_band: Annotated[float, Range(0.0, 0.1, "m")] = 0.015
+    """A held foot's CoP within this of the sole's inner side edge is pinned there (eq. A3
+    of control/stabilizer.py) [m]."""
+    conform_edge_speed: Annotated[float, Range(0.0, 5.0, "rad/s")] = 1.5
+    """Roll speed of a held foot whose CoP is pinned at its inner edge while the DCM
+    feedback shifts the ZMP outwards: the outer side goes down (eq. A3; 0: off) [rad/s]."""
     partial_foothold: bool = False
     """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): keep the ZMP on the part of a
     standing foot's sole that carries load when its CoP cannot reach the reference (a heel

@@ -271,3 +271,42 @@ def test_zmp_shift_moves_the_desired_cop():
     ref2 = Stabilizer(ControlConfig(), total_mass=600.0 / 9.81, dt=0.001)
     right = ref2.update(LEVEL, task._replace(cop=(0.0, 0.08)), idle)
     assert side.left.roll == pytest.approx(right.left.roll) and side.left.roll != 0.0
+
+
+EDGE = CONFORM._replace(edge=0.06, edge_speed=1.5)
+"""eq. (A3): a CoP 6 cm or more inside the ankle is at the sole's inner edge (the default
+sole's 7.5 cm less the 1.5 cm band); roll at 1.5 rad/s."""
+
+
+def _pinned_inside(st: Stabilizer, n: int, shift_y: float, cop_y: float = 0.03) -> float:
+    """The left foot (ankle at y = 0.1) carries 600 N on its inner edge (``cop_y``, 7 cm
+    inside its ankle for the default) while the DCM feedback shifts the ZMP by ``shift_y``."""
+    task = FootTask(True, True, 1.0, (0.0, 0.1), (0.0, 0.1), 600.0, (0.0, cop_y))
+    idle = FootTask(False, False, 0.0, (0.0, -0.1), (0.0, -0.1), 0.0, NAN2)
+    for _ in range(n):
+        st.update(LEVEL, task, idle, (0.0, shift_y))
+    return st.rot[L][0]
+
+
+def test_foot_pinned_at_its_inner_edge_rolls_towards_the_dcm():
+    # (A3): the CoP pinned 7 cm inside (past the 6 cm edge) while the DCM feedback asks
+    # the ZMP 3 cm outwards (+y): the sole rolls its outer side down at w_e = 1.5 rad/s,
+    # returning with tau_s = 2 s: r_n = -w_e dt sum_{j<n} (1 - dt/tau_s)^j; 50 cycles:
+    # -0.0015 (1 - 0.9995^50) / 0.0005 = -0.07409 rad (the moment law's rate here, K_T,s
+    # (T_meas - T_des) = 0.006 * (-42 - 18) = -0.36 rad/s, would turn 0.0180 rad)
+    st = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=EDGE)
+    expected = -0.0015 * (1.0 - 0.9995**50) / 0.0005
+    assert expected == pytest.approx(-0.07409, abs=1e-5)
+    assert _pinned_inside(st, 50, 0.03) == pytest.approx(expected, rel=1e-9)
+    assert st.state.hold_left_roll == 1.0
+
+
+def test_edge_roll_only_against_the_pinned_side():
+    # no shift, a shift towards the pinned edge, a CoP inside the edge band, or a CoP at
+    # the outer edge (7 cm outside) with the DCM outside it (the walk's own weight shift):
+    # eq. (A2)'s moment law, the same rotation as without eq. (A3)
+    for shift_y, cop_y in ((0.0, 0.03), (-0.03, 0.03), (0.03, 0.045), (0.03, 0.17)):
+        with_edge = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=EDGE)
+        without = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=CONFORM)
+        got = _pinned_inside(with_edge, 50, shift_y, cop_y)
+        assert got == _pinned_inside(without, 50, shift_y, cop_y) and got != 0.0

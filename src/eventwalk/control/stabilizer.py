@@ -45,6 +45,19 @@ The ideal pattern is modified in three steps every control cycle:
    centimetres off their references on flat ground too: a foot held there rolls the robot
    by 2 deg (measured), so only a single stance foot is held (on flat ground ``impact``
    then walks bit-identical to the paper's law, ``impact+glide`` within 0.05 mm of ZMP RMS).
+   A held foot whose CoP is pinned at its *inner* side edge (within ``conform_edge_band``
+   of it: ``|y_cop - y_p| > y_e``, the CoP on the other foot's side) while the DCM
+   feedback's shift ``dp_y`` (eq. X3) asks for the ZMP on the outer side rolls towards
+   that side at the fixed speed ``w_e`` (``events.conform_edge_speed``; 0: off) instead of
+   eq. (A2)'s moment law (``s``: +1 for the right foot, -1 for the left)::
+
+       s (y_cop - y_p) > y_e,  s dp_y < 0:   d(dphi_x)/dt = -w_e sign(dp_y) - dphi_x / tau_s   (A3)
+
+   A sole whose inner strip rests on a higher tile is supported on that strip alone, its
+   CoP at the edge: the moment law turns it at ``K_T,s dT``, 0.15 rad/s for 25 N m, too
+   slowly to bring the outer side down before the DCM has left the sole outwards (no step
+   can catch a fall away from the other foot). A CoP at the outer edge with the DCM outside
+   it is the walk's own weight shift, which the next step catches: (A3) leaves it alone.
    Each foot's reference CoP is first clipped into its sole less a margin
    (``cop_back``/``cop_front``/``cop_side``): in the first and the last double support one
    end of the ZMP ramp lies between the feet, and a CoP the sole cannot produce would only
@@ -221,10 +234,12 @@ class _Gains(NamedTuple):
     conform_error: float
     conform_load: float
     conform_share: float
+    conform_edge: float
+    conform_edge_speed: float
 
 
 class Conform(NamedTuple):
-    """The constants of eqs. (A1, A2) (``EventConfig.conform_*``, beyond the paper)."""
+    """The constants of eqs. (A1-A3) (``EventConfig.conform_*``, beyond the paper)."""
 
     tau: float
     """``tau_s``: the return time constant of a held axis [s]."""
@@ -236,6 +251,11 @@ class Conform(NamedTuple):
     """``lambda_c``: the share of the weight the foot must carry."""
     share: float
     """``s_c``: the planned load share from which a foot stands alone."""
+    edge: float = math.inf
+    """``y_e``: the inward CoP offset from the foot's ground point beyond which the CoP is
+    pinned at the sole's inner edge (eq. A3) [m]."""
+    edge_speed: float = 0.0
+    """``w_e``: the roll speed of eq. (A3) [rad/s] (0: off)."""
 
 
 class _State(NamedTuple):
@@ -269,13 +289,13 @@ def _plain(record: _Record) -> _Record:
 @jit
 def _admittance(
     g: tuple[float, ...], r_x: float, r_y: float, hold_x: float, hold_y: float,
-    foot: FootTask, d_moment: XY,
+    foot: FootTask, d_moment: XY, shift_y: float, inner: float,
 ) -> tuple[float, float, float, float]:
     """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded; an axis
     held by eq. (A1) (``hold_* = 1``) integrates with ``tau_s`` (and ``K_T,s`` about x)."""
     (_, _, torque_gain, torque_gain_roll, torque_tau, max_rotation, cop_back, cop_front,
      cop_side, _, _, _, _, _, _, _, _, weight, dt, conform_tau, conform_gain_roll,
-     conform_error, conform_load, conform_share) = g  # fmt: skip
+     conform_error, conform_load, conform_share, conform_edge, edge_speed) = g  # fmt: skip
     force_controlled, contact, share, ground_xy, cop_ref, fz, cop = foot
     err_x = err_y = 0.0
     if force_controlled and contact:
@@ -294,7 +314,15 @@ def _admittance(
     r_x -= r_x * (dt / (conform_tau if hold_x > 0.0 else torque_tau))
     r_y -= r_y * (dt / (conform_tau if hold_y > 0.0 else torque_tau))
     # roll about x: a moment +x on the foot yields +x rotation, likewise y.
-    r_x += (conform_gain_roll if hold_x > 0.0 else torque_gain_roll) * err_x * dt
+    # (A3): a held foot whose CoP is pinned at its inner edge (``inner``: the side of the
+    # other foot, +1 or -1 in y) while the DCM feedback asks the ZMP outwards rolls its
+    # outer side down (+y down for a shift +y)
+    off_y = cop[1] - ground_xy[1]
+    if (hold_x > 0.0 and edge_speed > 0.0 and off_y * inner > conform_edge
+            and shift_y * inner < 0.0):
+        r_x += (-edge_speed if shift_y > 0.0 else edge_speed) * dt
+    else:
+        r_x += (conform_gain_roll if hold_x > 0.0 else torque_gain_roll) * err_x * dt
     r_y += torque_gain * err_y * dt
     lim = max_rotation
     return min(max(r_x, -lim), lim), min(max(r_y, -lim), lim), hold_x, hold_y
@@ -307,7 +335,7 @@ def _force_difference(
     """``d(dz)/dt = K_F (dF_des - dF_meas) - dz / tau`` in double support, bounded in
     speed and size, with the touchdown's minimum lowering speed."""
     (_, _, _, _, _, _, _, _, _, force_gain, force_tau, max_dz_rate, max_dz, touchdown_force,
-     touchdown_speed, _, _, weight, dt, _, _, _, _, _) = g  # fmt: skip
+     touchdown_speed, _, _, weight, dt, _, _, _, _, _, _, _) = g  # fmt: skip
     dz -= dz * (dt / force_tau)
     # in double support the normal-force difference is controlled whether or not a foot
     # is sensed on the ground yet: an unloaded foot that should carry load is lowered
@@ -339,7 +367,7 @@ def _swing_lift(g: tuple[float, ...], z: float, foot: FootTask, both: bool) -> f
     lift is released (within ``swing_release`` s) and the force-difference law takes over.
     """
     (_, _, _, _, _, _, _, _, _, _, force_tau, _, max_dz, _, _, swing_gain, swing_release, _,
-     dt, _, _, _, _, _) = g  # fmt: skip
+     dt, _, _, _, _, _, _, _) = g  # fmt: skip
     release = dt / (swing_release if both else force_tau)
     z = z * (1.0 - release)
     if not foot[0] and foot[1]:
@@ -358,8 +386,10 @@ def _step(
     rl_x, rl_y, rr_x, rr_y, dz, sw_l, sw_r, share_l, share_r, hl_x, hl_y, hr_x, hr_y = state
     d_moment = _inclination_moment(inc, g[0], g[1])
     d_moment = (d_moment[0] + shift_moment[0], d_moment[1] + shift_moment[1])
-    rl_x, rl_y, hl_x, hl_y = _admittance(g, rl_x, rl_y, hl_x, hl_y, left, d_moment)
-    rr_x, rr_y, hr_x, hr_y = _admittance(g, rr_x, rr_y, hr_x, hr_y, right, d_moment)
+    rl_x, rl_y, hl_x, hl_y = _admittance(
+        g, rl_x, rl_y, hl_x, hl_y, left, d_moment, shift_moment[0], -1.0)
+    rr_x, rr_y, hr_x, hr_y = _admittance(
+        g, rr_x, rr_y, hr_x, hr_y, right, d_moment, shift_moment[0], 1.0)
     both = left[0] and right[0]
     dz = _force_difference(g, dz, left, right, (share_l, share_r))
     sw_l = _swing_lift(g, sw_l, left, both)
@@ -376,7 +406,7 @@ class Stabilizer:
         total_mass: the robot's mass [kg] (the desired total normal force is its weight).
         dt: the control cycle [s].
         swing_yield: whether a position-controlled swing foot yields to an early touch.
-        conform: the constants of eqs. (A1, A2) (beyond the paper); ``None``: the paper's
+        conform: the constants of eqs. (A1-A3) (beyond the paper); ``None``: the paper's
             law for every foot.
     """
 

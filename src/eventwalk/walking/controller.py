@@ -158,7 +158,8 @@ class WalkingController:
             swing_yield=cfg.impact_enabled,
             conform=Conform(
                 ev.conform_tau, ev.conform_gain_roll, ev.conform_cop_error, ev.conform_load,
-                ev.conform_share,
+                ev.conform_share, 0.5 * p.sole_width - ev.conform_edge_band,
+                ev.conform_edge_speed,
             ) if ev.ankle_conform and cfg.impact_enabled else None,
         )  # fmt: skip  (beyond the paper: a foot on tilted support keeps its tilt, A1-A2)
         self.foot_support = (
