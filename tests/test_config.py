@@ -120,9 +120,9 @@ def test_digest_of_the_defaults_is_unchanged() -> None:
     # the store keys runs by this digest: a default changed on purpose changes it (and the
     # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper;
     # the ankle conform, the edge hold, the glide from the estimated CoM, the heel lift, the
-    # experimental F/T inertia switch, the capture step's triggers and the DCM feedback
-    # changed it)
-    assert RunConfig().digest() == "d707b05c7bb727a6"
+    # experimental F/T inertia switch, the capture step's triggers, the DCM feedback and the
+    # conform's edge roll changed it)
+    assert RunConfig().digest() == "c8ee8130d633bcd9"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

@@ -75,7 +75,9 @@ class EventConfig:
     its reference by ``conform_cop_error`` keeps the tilt its torque admittance finds until
     it lifts (eqs. A1-A2 of control/stabilizer.py: the return time constant
     ``conform_tau``, the roll gain ``conform_gain_roll``), so a sole across a tile's edge
-    settles on both levels instead of staying on the edge. Event-based modes only."""
+    settles on both levels instead of staying on the edge; one pinned at its inner edge
+    while the DCM feedback shifts the ZMP outwards rolls at ``conform_edge_speed`` (eq.
+    A3). Event-based modes only."""
     conform_tau: Annotated[float, Range(0.005, 100.0, "s")] = 2.0
     """Return time constant of a loaded foot's admittance rotation [s] (the paper's is
     ``ControlConfig.torque_tau``, 0.2 s)."""

@@ -161,7 +161,7 @@ class WalkingController:
                 ev.conform_share, 0.5 * p.sole_width - ev.conform_edge_band,
                 ev.conform_edge_speed,
             ) if ev.ankle_conform and cfg.impact_enabled else None,
-        )  # fmt: skip  (beyond the paper: a foot on tilted support keeps its tilt, A1-A2)
+        )  # fmt: skip  (beyond the paper: a foot on tilted support keeps its tilt, A1-A3)
         self.foot_support = (
             FootSupportEstimator(ev, p, self.stabilizer.weight, self.dt)
             if ev.partial_foothold and cfg.impact_enabled else None
