@@ -93,6 +93,8 @@ def test_swing_height_within_the_swing_legs_fold() -> None:
         ({"control__cop_back": 0.08}, "control.cop_back = 0.08 is out of range [0, 0.07] m"),
         ({"control__cop_front": 0.2}, "control.cop_front = 0.2 is out of range [0, 0.15] m"),
         ({"control__cop_side": 0.08}, "control.cop_side = 0.08 is out of range [0, 0.075] m"),
+        ({"events__conform_edge_band": 0.08},
+         "events.conform_edge_band = 0.08 is out of range [0, 0.075] m (on the sole"),
         ({"gait__dsp_fraction": 0.55, "gait__step_time": 0.3},
          "gait.dsp_fraction = 0.55 is out of range [0.05, 0.5] (the SSP"),
         ({"events__t_min": 0.2}, "events.t_min = 0.2 is out of range [0.001, 0.16] s"),

@@ -309,6 +309,7 @@ class RunConfig:
             "control.cop_back": (c.cop_back, "back"),
             "control.cop_front": (c.cop_front, "front"),
             "control.cop_side": (c.cop_side, "side"),
+            "events.conform_edge_band": (self.events.conform_edge_band, "side"),
         })
         check_timing(t_dsp=g.t_dsp, t_min=self.events.t_min, step_time=g.step_time,
                      knot_spacing=self.collocation.knot_spacing,

@@ -26,9 +26,9 @@ and the swing leg, lifted by the swing height ``z_sw`` under the hip, can fold t
 
     h - z_sw >= d_min.                                                              (4)
 
-**Feet.** The soles do not overlap (``w >= sole_width + 1 cm``), and the planned ZMP and
-the stabilizer's CoP bounds stay on the sole: from ``-heel_back`` to
-``sole_length - heel_back`` along it, ``+-sole_width / 2`` across.
+**Feet.** The soles do not overlap (``w >= sole_width + 1 cm``), and the planned ZMP, the
+stabilizer's CoP bounds and the ankle conform's edge band stay on the sole: from
+``-heel_back`` to ``sole_length - heel_back`` along it, ``+-sole_width / 2`` across.
 
 **Timing.** The minimum DSP of eq. (3) fits in the planned DSP (``t_min <= t_dsp``); a step
 spans at least two collocation knot intervals; MuJoCo's contact time constant is at least

@@ -46,9 +46,9 @@ The ideal pattern is modified in three steps every control cycle:
    by 2 deg (measured), so only a single stance foot is held (on flat ground ``impact``
    then walks bit-identical to the paper's law, ``impact+glide`` within 0.05 mm of ZMP RMS).
    A held foot whose CoP is pinned at its *inner* side edge (within ``conform_edge_band``
-   of it: ``|y_cop - y_p| > y_e``, the CoP on the other foot's side) while the DCM
-   feedback's shift ``dp_y`` (eq. X3) asks for the ZMP on the outer side rolls towards
-   that side at the fixed speed ``w_e`` (``events.conform_edge_speed``; 0: off) instead of
+   of it, on the other foot's side; ``y_e`` is half the sole's width less the band) while
+   the DCM feedback's shift ``dp_y`` (eq. X3) asks for the ZMP on the outer side rolls
+   towards that side at the fixed speed ``w_e`` (``events.conform_edge_speed``; 0: off) instead of
    eq. (A2)'s moment law (``s``: +1 for the right foot, -1 for the left)::
 
        s (y_cop - y_p) > y_e,  s dp_y < 0:   d(dphi_x)/dt = -w_e sign(dp_y) - dphi_x / tau_s   (A3)
@@ -292,7 +292,10 @@ def _admittance(
     foot: FootTask, d_moment: XY, shift_y: float, inner: float,
 ) -> tuple[float, float, float, float]:
     """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded; an axis
-    held by eq. (A1) (``hold_* = 1``) integrates with ``tau_s`` (and ``K_T,s`` about x)."""
+    held by eq. (A1) (``hold_* = 1``) integrates with ``tau_s`` (and ``K_T,s`` about x), or
+    about x at eq. (A3)'s fixed speed. ``shift_y``: eq. (X4)'s ``m g dp_y`` (only its sign,
+    the side of the DCM feedback's shift, is read); ``inner``: ``s``, the side of the other
+    foot in y (+1 for the right foot, -1 for the left)."""
     (_, _, torque_gain, torque_gain_roll, torque_tau, max_rotation, cop_back, cop_front,
      cop_side, _, _, _, _, _, _, _, _, weight, dt, conform_tau, conform_gain_roll,
      conform_error, conform_load, conform_share, conform_edge, edge_speed) = g  # fmt: skip
@@ -314,9 +317,8 @@ def _admittance(
     r_x -= r_x * (dt / (conform_tau if hold_x > 0.0 else torque_tau))
     r_y -= r_y * (dt / (conform_tau if hold_y > 0.0 else torque_tau))
     # roll about x: a moment +x on the foot yields +x rotation, likewise y.
-    # (A3): a held foot whose CoP is pinned at its inner edge (``inner``: the side of the
-    # other foot, +1 or -1 in y) while the DCM feedback asks the ZMP outwards rolls its
-    # outer side down (+y down for a shift +y)
+    # (A3): a held foot whose CoP is pinned at its inner edge while the DCM feedback asks
+    # the ZMP outwards rolls its outer side down (+y down for a shift +y)
     off_y = cop[1] - ground_xy[1]
     if (hold_x > 0.0 and edge_speed > 0.0 and off_y * inner > conform_edge
             and shift_y * inner < 0.0):
