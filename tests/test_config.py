@@ -121,8 +121,8 @@ def test_digest_of_the_defaults_is_unchanged() -> None:
     # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper;
     # the ankle conform, the edge hold, the glide from the estimated CoM, the heel lift, the
     # experimental F/T inertia switch, the capture step's triggers, the DCM feedback and the
-    # conform's edge roll changed it)
-    assert RunConfig().digest() == "c8ee8130d633bcd9"
+    # conform's edge roll and the re-glide changed it)
+    assert RunConfig().digest() == "112004aac5c40dfb"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

@@ -35,26 +35,28 @@ def test_paper_config_turns_switches_off() -> None:
 def test_the_switches_of_issue_9_are_listed() -> None:
     on_by_default = {"events.capture_step", "events.stub_relift", "events.ankle_conform",
                      "events.glide_estimated_com", "events.edge_hold", "events.heel_lift",
-                     "events.stance_hold", "events.dcm_feedback"}
+                     "events.stance_hold", "events.dcm_feedback", "events.reglide"}
     assert set(BEYOND_PAPER) == on_by_default | {"events.partial_foothold",
                                                  "events.glide_deadband", "events.ft_inertia"}
     assert set(EXPERIMENTAL) <= set(BEYOND_PAPER)
     # the capture step, the stub response, the ankle conform, the glide from the estimated
-    # CoM, the edge hold, the heel lift, the stance hold and the DCM feedback are on by
-    # default, the other three experimental
+    # CoM, the edge hold, the heel lift, the stance hold, the DCM feedback and the re-glide
+    # are on by default, the other three experimental
     assert set(BEYOND_PAPER) - set(EXPERIMENTAL) == on_by_default
     ev = RunConfig().events
     assert ev.capture_step and ev.stub_relift and ev.ankle_conform and ev.edge_hold
     assert ev.glide_estimated_com and ev.heel_lift and ev.dcm_feedback and ev.stance_hold
+    assert ev.reglide
     assert ev.glide_estimated_com
     assert not ev.partial_foothold and not ev.glide_deadband and not ev.ft_inertia
     paper = paper_config(RunConfig()).events
     assert not (paper.capture_step or paper.stub_relift or paper.ankle_conform
-                or paper.edge_hold or paper.glide_estimated_com or paper.dcm_feedback)
+                or paper.edge_hold or paper.glide_estimated_com or paper.dcm_feedback
+                or paper.reglide)
     assert paper_config(RunConfig()) != RunConfig()
     # a switch turned on in a config file is off again with --paper
     for name in ("capture_step", "stub_relift", "ankle_conform", "glide_estimated_com",
-                 "edge_hold", "partial_foothold", "glide_deadband", "dcm_feedback"):
+                 "edge_hold", "partial_foothold", "glide_deadband", "dcm_feedback", "reglide"):
         on = RunConfig().replace(events=dataclasses.replace(RunConfig().events, **{name: True}))
         assert getattr(paper_config(on).events, name) is False
 

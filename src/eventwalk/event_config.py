@@ -173,6 +173,14 @@ class EventConfig:
     """Contacts ignored after a re-lift while the foot lifts off [s]."""
     stub_max: Annotated[int, Range(0, 10)] = 2
     """Re-lifts per step at most."""
+    reglide: bool = True
+    """Beyond the paper: an early touchdown whose foot has lost its contact by the planned
+    DSP was no foothold (the F/T sensor read the foot's own inertia, or the foot yielded
+    off what it touched): the glide phase lowers the foot from where it stopped until it
+    touches again (eq. RG1, phases/impact.py); ``impact+glide`` only."""
+    reglide_off: Annotated[float, Range(0.0, 0.5, "s")] = 0.02
+    """The contact must have been off this long at the planned DSP for the re-glide [s] (a
+    shorter gap is a bounce of a foot that is down)."""
     capture_replan: Annotated[float, Range(0.0, 0.1, "m")] = 0.005
     """Foothold motion after which the CoG is replanned [m]."""
 

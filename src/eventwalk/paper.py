@@ -12,9 +12,10 @@ admittance finds on tilted support), ``events.glide_estimated_com`` (the glide's
 rule takes the estimated CoG, eq. 8a), ``events.edge_hold`` (after an early touchdown on
 the front of a sole, the ZMP kept there and the DSP extended), ``events.heel_lift`` (a
 leg out of reach stands on its toe), ``events.stance_hold`` (a stance ankle the plan would
-flex past its range holds the body back, eq. H2) and ``events.dcm_feedback`` (the
-stabilizer's ZMP follows the measured DCM); experimental and off by default until the
-benchmark shows them better than the paper on today's controller:
+flex past its range holds the body back, eq. H2), ``events.dcm_feedback`` (the
+stabilizer's ZMP follows the measured DCM) and ``events.reglide`` (an early touchdown whose
+foot has lost its contact by the planned DSP goes on as a glide, eq. RG1); experimental
+and off by default until the benchmark shows them better than the paper on today's controller:
 ``events.glide_deadband`` (the glide's foothold response weighted by the descent found),
 ``events.partial_foothold`` (the ZMP kept on the part of a sole that carries load) and
 ``events.ft_inertia`` (the F/T force without the foot's inertia, eq. F1).
@@ -42,6 +43,7 @@ BEYOND_PAPER: tuple[str, ...] = (
     "events.partial_foothold",
     "events.glide_deadband",
     "events.dcm_feedback",
+    "events.reglide",
 )
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
 paper; each is a ``bool``, ``True`` by default unless it is in :data:`EXPERIMENTAL`."""

@@ -13,9 +13,24 @@ During the phase the robot is in double support: both feet are force controlled,
 distribution is the planned one (the ZMP is still on the stance foot, so the touching foot
 is asked for no load and yields), and the ZMP and the CoG stay as planned. The planned DSP
 follows at the planned time.
+
+Beyond the paper (``EventConfig.reglide``, ``impact+glide``): an early contact is not always
+a foothold. The F/T sensor reads the swing foot's own inertia as a contact when its arc
+turns (a stub's re-lift, a fast end of swing), and the stop trajectory then parks the foot
+centimetres above the ground, where the DSP would shift the robot's weight onto it. At the
+planned DSP, ``t = t_s``, a swing foot whose contact has been off for ``reglide_off``,
+
+    c(t) = 0 for t in [t_s - reglide_off, t_s]                                  (RG1)
+
+goes on as a late contact would: the glide phase (eqs. 3-10) holds the ZMP on the stance
+foot and lowers the swing foot from where it stopped until it touches; that contact is the
+foothold (every later one at its height) and the DSP is shortened by the glide (eq. 3). A
+gap shorter than ``reglide_off`` is a bounce of a foot that is down: the DSP starts.
 """
 
 from __future__ import annotations
+
+import math
 
 from eventwalk.phases.base import Command, Phase, PhaseContext
 from eventwalk.phases.common import command_from_sample
@@ -27,7 +42,16 @@ from eventwalk.types import PhaseName
 class Impact(Phase):
     name = PhaseName.IMPACT
 
+    def __init__(self, reglide: bool = False, off_time: float = 0.0) -> None:
+        self.reglide = reglide
+        """Whether a foot without contact at the planned DSP goes on as a glide."""
+        self.off_time = off_time
+        """How long its contact must have been off by then [s]."""
+        self.off_since = math.inf
+        """When the swing foot's contact last went off in this phase (inf: it is on)."""
+
     def enter(self, ctx: PhaseContext, sample: PatternSample) -> None:
+        self.off_since = math.inf
         cur = ctx.current
         if cur is None:
             return
@@ -42,4 +66,15 @@ class Impact(Phase):
         return command_from_sample(sample, PhaseName.IMPACT, force_left=True, force_right=True)
 
     def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> PhaseName | None:
-        return PhaseName.DSP if sample.phase == PhaseName.DSP else None
+        cur = ctx.current
+        if cur is None:
+            return PhaseName.DSP if sample.phase == PhaseName.DSP else None
+        if ctx.contact[cur.swing]:
+            self.off_since = math.inf
+        elif self.off_since == math.inf:
+            self.off_since = ctx.t
+        if sample.phase != PhaseName.DSP:
+            return None
+        if self.reglide and ctx.t - self.off_since >= self.off_time:  # eq. (RG1)
+            return PhaseName.GLIDE
+        return PhaseName.DSP

@@ -70,7 +70,8 @@ class PhaseMachine:
             PhaseName.DSP: DSP(),
             PhaseName.SSP: SSP(cfg.impact_enabled, cfg.glide_enabled,
                                StubRelift(cfg.events) if cfg.events.stub_relift else None),
-            PhaseName.IMPACT: Impact(),
+            PhaseName.IMPACT: Impact(cfg.glide_enabled and cfg.events.reglide,
+                                     cfg.events.reglide_off),
             PhaseName.GLIDE: HeightGlide(cfg.height) if cfg.height_enabled else Glide(),
         }
         self.phases.update(extra_phases or {})
