@@ -13,6 +13,9 @@ impact         -> impact phase (eq. 2)      ignored (clock)
 impact+glide   -> impact phase (eq. 2)      -> glide phase (eqs. 3-10)
 ============== ============================ ==============================
 
+Beyond the paper, in ``impact+glide`` an impact phase whose swing foot has lost its contact
+by the planned DSP goes on as the glide phase (``EventConfig.reglide``, eq. RG1 of
+:mod:`~eventwalk.phases.impact`).
 ``impact+glide+height`` (beyond the paper, issue 10) has the transitions of ``impact+glide``;
 its glide phase lowers the body too (:mod:`~eventwalk.phases.glide_height`).
 
