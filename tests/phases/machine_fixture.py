@@ -29,3 +29,12 @@ def make_machine(
                                plan_straight(cfg.gait, left0, right0), left0=left0, right0=right0)
     pattern.start()
     return PhaseMachine(cfg, pattern)
+
+
+def compress(seq: list[Any]) -> list[Any]:
+    """``seq`` with each run of equal items (a phase held over cycles) kept once."""
+    out: list[Any] = []
+    for p in seq:
+        if not out or out[-1] != p:
+            out.append(p)
+    return out

@@ -4,7 +4,7 @@ its contact by the planned DSP (``events.reglide``)."""
 from __future__ import annotations
 
 import pytest
-from machine_fixture import make_machine
+from machine_fixture import compress, make_machine
 
 from eventwalk.phases.base import PhaseFeedback
 from eventwalk.phases.machine import PhaseMachine
@@ -44,17 +44,13 @@ def walk(
     return phases, stop_z
 
 
-def runs(phases: list[PhaseName]) -> list[PhaseName]:
-    return [p for i, p in enumerate(phases) if i == 0 or phases[i - 1] != p]
-
-
 def test_a_foot_without_contact_at_the_planned_dsp_glides_down() -> None:
     m = make_machine("impact+glide", reglide=True)
     t_d = m.cfg.gait.t_dsp
     # touches 0.08 s early (inside stub_rest: an early contact) for 10 ms, off 70 ms
     # (>= 20 ms) at the planned DSP; touches again 0.06 s after it, 3 cm lower
     phases, stop_z = walk(m, 0.08, 0.01, 0.06, 0.03)
-    assert runs(phases)[:4] == [PhaseName.SSP, PhaseName.IMPACT, PhaseName.GLIDE, PhaseName.DSP]
+    assert compress(phases)[:4] == [PhaseName.SSP, PhaseName.IMPACT, PhaseName.GLIDE, PhaseName.DSP]
     # the impact phase is the rest of the SSP (80 ms), the glide lasts until the contact
     assert phases.count(PhaseName.IMPACT) * DT == pytest.approx(0.08, abs=2 * DT)
     assert phases.count(PhaseName.GLIDE) * DT == pytest.approx(0.06, abs=2 * DT)
@@ -82,5 +78,5 @@ def test_otherwise_the_dsp_follows_the_impact_phase(
 ) -> None:
     m = make_machine(mode, reglide=reglide)
     phases, _ = walk(m, touch, hold, 0.06)
-    assert runs(phases)[:3] == [PhaseName.SSP, PhaseName.IMPACT, PhaseName.DSP]
+    assert compress(phases)[:3] == [PhaseName.SSP, PhaseName.IMPACT, PhaseName.DSP]
     assert PhaseName.GLIDE not in phases

@@ -6,6 +6,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from machine_fixture import compress
 
 from eventwalk.config import GaitConfig, RunConfig
 from eventwalk.paper import paper_config
@@ -61,14 +62,6 @@ def run(m: PhaseMachine, step: int, touchdown: float | None, t_end: float, bounc
         phases.append(m.name)
         t = round(t + DT, 9)
     return phases
-
-
-def compress(seq: list[str]) -> list[str]:
-    out: list[str] = []
-    for p in seq:
-        if not out or out[-1] != p:
-            out.append(p)
-    return out
 
 
 @pytest.mark.parametrize("mode", ["normal", "impact", "impact+glide"])

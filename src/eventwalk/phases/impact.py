@@ -67,14 +67,13 @@ class Impact(Phase):
 
     def next_phase(self, ctx: PhaseContext, sample: PatternSample) -> PhaseName | None:
         cur = ctx.current
-        if cur is None:
-            return PhaseName.DSP if sample.phase == PhaseName.DSP else None
-        if ctx.contact[cur.swing]:
-            self.off_since = math.inf
-        elif self.off_since == math.inf:
-            self.off_since = ctx.t
+        if self.reglide and cur is not None:
+            if ctx.contact[cur.swing]:
+                self.off_since = math.inf
+            elif self.off_since == math.inf:
+                self.off_since = ctx.t
         if sample.phase != PhaseName.DSP:
             return None
-        if self.reglide and ctx.t - self.off_since >= self.off_time:  # eq. (RG1)
+        if ctx.t - self.off_since >= self.off_time:  # eq. (RG1); inf while in contact
             return PhaseName.GLIDE
         return PhaseName.DSP
