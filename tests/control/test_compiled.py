@@ -46,7 +46,7 @@ def outputs() -> list[Any]:
         out.append([list(e.com), list(e.zmp), e.fz_left, e.fz_right, list(e.cop_left)])
         foot = [
             FootTask(True, True, 0.5, (float(f[0]), float(f[1])), (0.0, 0.0), e.fz_left,
-                     e.cop_left)
+                     e.cop_left, (300.0, 300.0))
             for f in feet
         ]  # fmt: skip
         off = stab.update(Inclination(*rng.normal(scale=0.02, size=4).tolist()), *foot)

@@ -22,6 +22,9 @@ from eventwalk.types import Side
 L, R = Side.LEFT, Side.RIGHT
 NAN2 = (math.nan, math.nan)
 LEVEL = Inclination(0.0, 0.0, 0.0, 0.0)
+SOLE = (300.0, 300.0)
+"""Sole switch forces (heel, toe) of a foot flat on the ground [N]."""
+OPEN = (0.0, 0.0)
 
 
 def update(
@@ -37,7 +40,8 @@ def update(
     """One cycle with level inclination; ``meas``: each foot's (fz, cop)."""
     shares = {L: load_left, R: 1.0 - load_left}
     tasks = [
-        FootTask(force[s], contact[s], shares[s], feet[s], cop_ref[s], meas[s][0], meas[s][1])
+        FootTask(force[s], contact[s], shares[s], feet[s], cop_ref[s], meas[s][0], meas[s][1],
+                 SOLE)
         for s in (L, R)
     ]
     return st.update(LEVEL, tasks[0], tasks[1])
@@ -257,8 +261,8 @@ def test_zmp_shift_moves_the_desired_cop():
     # eq. (X3): a ZMP shift of 2 cm forward asks for the CoP 2 cm ahead: a foot whose CoP
     # is on its old reference now presses too much on its heel and turns toes down
     st = Stabilizer(ControlConfig(), total_mass=600.0 / 9.81, dt=0.001)
-    task = FootTask(True, True, 1.0, (0.0, 0.1), (0.0, 0.1), 600.0, (0.0, 0.1))
-    idle = FootTask(False, False, 0.0, (0.0, -0.1), (0.0, -0.1), 0.0, NAN2)
+    task = FootTask(True, True, 1.0, (0.0, 0.1), (0.0, 0.1), 600.0, (0.0, 0.1), SOLE)
+    idle = FootTask(False, False, 0.0, (0.0, -0.1), (0.0, -0.1), 0.0, NAN2, OPEN)
     off = st.update(LEVEL, task, idle, (0.02, 0.0))
     assert off.left.pitch > 0.0 and off.left.roll == pytest.approx(0.0)
     # the same as a CoP 2 cm behind the reference without the shift
@@ -281,8 +285,8 @@ sole's 7.5 cm less the 1.5 cm band); roll at 1.5 rad/s."""
 def _pinned_inside(st: Stabilizer, n: int, shift_y: float, cop_y: float = 0.03) -> float:
     """The left foot (ankle at y = 0.1) carries 600 N on its inner edge (``cop_y``, 7 cm
     inside its ankle for the default) while the DCM feedback shifts the ZMP by ``shift_y``."""
-    task = FootTask(True, True, 1.0, (0.0, 0.1), (0.0, 0.1), 600.0, (0.0, cop_y))
-    idle = FootTask(False, False, 0.0, (0.0, -0.1), (0.0, -0.1), 0.0, NAN2)
+    task = FootTask(True, True, 1.0, (0.0, 0.1), (0.0, 0.1), 600.0, (0.0, cop_y), SOLE)
+    idle = FootTask(False, False, 0.0, (0.0, -0.1), (0.0, -0.1), 0.0, NAN2, OPEN)
     for _ in range(n):
         st.update(LEVEL, task, idle, (0.0, shift_y))
     return st.rot[L][0]
@@ -310,3 +314,65 @@ def test_edge_roll_only_against_the_pinned_side():
         without = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=CONFORM)
         got = _pinned_inside(with_edge, 50, shift_y, cop_y)
         assert got == _pinned_inside(without, 50, shift_y, cop_y) and got != 0.0
+
+
+PITCH = CONFORM._replace(pitch_error=0.04, pitch_speed=1.5, pitch_max=0.35, touch=2.0)
+"""eq. (A4): a held foot's CoP 4 cm or more off its reference along the sole turns the foot
+at 1.5 rad/s, to 0.35 rad, while the sole area it lowers carries at most 2 N."""
+
+
+def _pinned_along(
+    st: Stabilizer, n: int, cop_x: float, sole: XY | None = None, contact: bool = True
+) -> float:
+    """The left foot (ankle at x = 0, its reference CoP there) carries 600 N with its CoP
+    at ``cop_x``: behind it, a heel on an edge with the toe over lower ground (the toe's
+    switch open); ahead of it, a toe on a box with the heel in the air (the heel's open).
+    ``sole``: the switch forces (heel, toe) [N], by default the end away from the CoP open."""
+    if sole is None:
+        sole = (600.0, 0.0) if cop_x < 0.0 else (0.0, 600.0)
+    task = FootTask(True, contact, 1.0, (0.0, 0.1), (0.0, 0.1), 600.0, (cop_x, 0.1), sole)
+    idle = FootTask(False, False, 0.0, (0.0, -0.1), (0.0, -0.1), 0.0, NAN2, OPEN)
+    for _ in range(n):
+        st.update(LEVEL, task, idle)
+    return st.rot[L][1]
+
+
+def test_foot_pinned_behind_its_reference_turns_its_toe_down():
+    # (A4): the CoP 5 cm behind the reference, a moment error of 0.05 * 600 = 30 N m over
+    # e_p fz = 24 N m, the toe's switch open: the toe goes down at w_p = 1.5 rad/s,
+    # returning with tau_s = 2 s: r_n = w_p dt sum_{j<n} (1 - dt/tau_s)^j; 200 cycles:
+    # 0.0015 (1 - 0.9995^200) / 0.0005 = 0.2855 rad, past the paper's 0.15 rad bound;
+    # eq. (A2)'s moment law turns it at K_T err = 0.006 * 30 = 0.18 rad/s:
+    # 0.00018 (1 - 0.9995^200) / 0.0005 = 0.03427 rad
+    st = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=PITCH)
+    expected = 0.0015 * (1.0 - 0.9995**200) / 0.0005
+    assert expected == pytest.approx(0.2855, abs=1e-4)
+    assert _pinned_along(st, 200, -0.05) == pytest.approx(expected, rel=1e-9)
+    assert st.state.hold_left_pitch == 1.0
+    without = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=CONFORM)
+    assert _pinned_along(without, 200, -0.05) == pytest.approx(0.03427, abs=1e-5)
+    # a toe on a box (the CoP 5 cm ahead, the heel's switch open): the heel goes down
+    ahead = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=PITCH)
+    assert _pinned_along(ahead, 200, 0.05) == pytest.approx(-expected, rel=1e-9)
+    # bounded at pitch_max: 1000 cycles would turn 0.0015 (1 - 0.9995^1000) / 0.0005 = 1.18
+    assert _pinned_along(st, 800, -0.05) == pytest.approx(0.35)
+
+
+def test_pitch_turn_only_lowers_an_end_in_the_air():
+    # the same CoP errors with the end to be lowered on the ground (its switch at 2.5 N,
+    # over the 2 N threshold: a sole pinned at its own end, a robot leaning on its heel),
+    # or the CoP 3 cm behind (under e_p = 4 cm): eq. (A2)'s moment law, bit for bit
+    for cop_x, sole in ((-0.05, (600.0, 2.5)), (0.05, (2.5, 600.0)), (-0.03, None)):
+        st = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=PITCH)
+        without = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=CONFORM)
+        got = _pinned_along(st, 300, cop_x, sole)
+        assert got == _pinned_along(without, 300, cop_x, sole) and got != 0.0
+
+
+def test_pitch_beyond_the_papers_bound_returns_off_the_ground():
+    # off the ground a pitch beyond the paper's 0.15 rad returns with tau = 0.2 s, not at once
+    turned = Stabilizer(ControlConfig(), 600.0 / 9.81, 0.001, conform=PITCH)
+    pitched = _pinned_along(turned, 200, -0.05)
+    lifted = _pinned_along(turned, 1, -0.05, contact=False)
+    assert turned.state.hold_left_pitch == 0.0
+    assert lifted == pytest.approx(pitched * (1.0 - 0.001 / 0.2), rel=1e-9) and lifted > 0.15

@@ -58,6 +58,25 @@ The ideal pattern is modified in three steps every control cycle:
    slowly to bring the outer side down before the DCM has left the sole outwards (no step
    can catch a fall away from the other foot). A CoP at the outer edge with the DCM outside
    it is the walk's own weight shift, which the next step catches: (A3) leaves it alone.
+   Along the sole the same holds for an end over lower ground: a heel that caught a drop's
+   edge with the toe over the tread below, or a toe on a box with the heel in the air,
+   presses only at the edge, its CoP pinned there, and the moment law turns it at
+   ``K_T dT`` (0.18 rad/s for 30 N m) to the admittance's bound of 0.15 rad, where the toe
+   of a sole 3 cm past a 4 cm drop needs 0.25 rad. A held foot whose CoP misses its
+   reference by ``e_p`` along the sole (``events.conform_pitch_error``) while the sole area
+   on the side of the reference (the toe segment for a reference ahead, the heel for one
+   behind) carries at most the switch threshold ``F_s`` (``events.contact_touch``) turns
+   that end down at the fixed speed ``w_p`` (``events.conform_pitch_speed``; 0: off), to
+   ``phi_p`` (``events.conform_pitch_max``)::
+
+       |T_y,meas - T_y,des| > e_p F_z,  F_area <= F_s:
+           d(dphi_y)/dt = w_p sign(T_y,meas - T_y,des) - dphi_y / tau_s              (A4)
+
+   until that end's switch closes (it found the ground) or the error falls under ``e_p``.
+   On flat ground the end the CoP reference asks for is on the ground (its switch closed),
+   and a sole pinned at its own end (a robot leaning on its heel) is not turned: there the
+   moment law acts alone. A pitch beyond 0.15 rad returns with the paper's ``tau`` once the
+   foot leaves the ground.
    Each foot's reference CoP is first clipped into its sole less a margin
    (``cop_back``/``cop_front``/``cop_side``): in the first and the last double support one
    end of the ZMP ramp lies between the feet, and a CoP the sole cannot produce would only
@@ -124,6 +143,7 @@ class FootTask(NamedTuple):
             foot; in double support its own end of the ZMP ramp).
         fz: its measured normal force [N].
         cop: its measured centre of pressure (NaN when unloaded).
+        sole: its sole switches' normal forces, ``(heel, toe)`` [N].
     """
 
     force_controlled: bool
@@ -133,6 +153,7 @@ class FootTask(NamedTuple):
     cop_ref: XY
     fz: float
     cop: XY
+    sole: XY
 
 
 class FootOffset(NamedTuple):
@@ -236,6 +257,11 @@ class _Gains(NamedTuple):
     conform_share: float
     conform_edge: float
     conform_edge_speed: float
+    conform_pitch_error: float
+    conform_pitch_speed: float
+    conform_pitch_max: float
+    conform_pitch_sides: float
+    conform_touch: float
 
 
 class Conform(NamedTuple):
@@ -256,6 +282,15 @@ class Conform(NamedTuple):
     pinned at the sole's inner edge (eq. A3) [m]."""
     edge_speed: float = 0.0
     """``w_e``: the roll speed of eq. (A3) [rad/s] (0: off)."""
+    pitch_error: float = math.inf
+    """``e_p``: the CoP error along the sole beyond which eq. (A4) turns a held foot [m]."""
+    pitch_speed: float = 0.0
+    """``w_p``: the pitch speed of eq. (A4) [rad/s] (0: off)."""
+    pitch_max: float = 0.0
+    """Bound on a held foot's pitch under eq. (A4) [rad]."""
+    pitch_sides: float = 0.0
+    touch: float = 0.0
+    """The sole switch force above which a sole area is loaded [N] (eq. A4)."""
 
 
 class _State(NamedTuple):
@@ -298,8 +333,9 @@ def _admittance(
     foot in y (+1 for the right foot, -1 for the left)."""
     (_, _, torque_gain, torque_gain_roll, torque_tau, max_rotation, cop_back, cop_front,
      cop_side, _, _, _, _, _, _, _, _, weight, dt, conform_tau, conform_gain_roll,
-     conform_error, conform_load, conform_share, conform_edge, edge_speed) = g  # fmt: skip
-    force_controlled, contact, share, ground_xy, cop_ref, fz, cop = foot
+     conform_error, conform_load, conform_share, conform_edge, edge_speed, pitch_error,
+     pitch_speed, pitch_max, sides, touch) = g  # fmt: skip
+    force_controlled, contact, share, ground_xy, cop_ref, fz, cop, sole = foot
     err_x = err_y = 0.0
     if force_controlled and contact:
         ref = _clip_cop(cop_ref, ground_xy, cop_back, cop_front, cop_side)
@@ -325,9 +361,20 @@ def _admittance(
         r_x += (-edge_speed if shift_y > 0.0 else edge_speed) * dt
     else:
         r_x += (conform_gain_roll if hold_x > 0.0 else torque_gain_roll) * err_x * dt
-    r_y += torque_gain * err_y * dt
+    # (A4): a held foot whose CoP stays e_p off its reference along the sole (a heel on
+    # an edge, the toe over lower ground; a toe on a box, the heel in the air) turns its
+    # unsupported end down at w_p, to pitch_max
+    lim_y = max_rotation
+    if (hold_y > 0.0 and pitch_speed > 0.0 and abs(err_y) > pitch_error * fz
+            and err_y * sides >= 0.0 and (sole[1] if err_y > 0.0 else sole[0]) <= touch):
+        r_y += (pitch_speed if err_y > 0.0 else -pitch_speed) * dt
+        lim_y = pitch_max
+    else:
+        r_y += torque_gain * err_y * dt
+        if pitch_speed > 0.0:  # a pitch beyond max_rotation returns with tau, not at once
+            lim_y = max(lim_y, min(abs(r_y), pitch_max))
     lim = max_rotation
-    return min(max(r_x, -lim), lim), min(max(r_y, -lim), lim), hold_x, hold_y
+    return min(max(r_x, -lim), lim), min(max(r_y, -lim_y), lim_y), hold_x, hold_y
 
 
 @jit
@@ -337,7 +384,7 @@ def _force_difference(
     """``d(dz)/dt = K_F (dF_des - dF_meas) - dz / tau`` in double support, bounded in
     speed and size, with the touchdown's minimum lowering speed."""
     (_, _, _, _, _, _, _, _, _, force_gain, force_tau, max_dz_rate, max_dz, touchdown_force,
-     touchdown_speed, _, _, weight, dt, _, _, _, _, _, _, _) = g  # fmt: skip
+     touchdown_speed, _, _, weight, dt, _, _, _, _, _, _, _, _, _, _, _, _) = g  # fmt: skip
     dz -= dz * (dt / force_tau)
     # in double support the normal-force difference is controlled whether or not a foot
     # is sensed on the ground yet: an unloaded foot that should carry load is lowered
@@ -369,7 +416,7 @@ def _swing_lift(g: tuple[float, ...], z: float, foot: FootTask, both: bool) -> f
     lift is released (within ``swing_release`` s) and the force-difference law takes over.
     """
     (_, _, _, _, _, _, _, _, _, _, force_tau, _, max_dz, _, _, swing_gain, swing_release, _,
-     dt, _, _, _, _, _, _, _) = g  # fmt: skip
+     dt, _, _, _, _, _, _, _, _, _, _, _, _) = g  # fmt: skip
     release = dt / (swing_release if both else force_tau)
     z = z * (1.0 - release)
     if not foot[0] and foot[1]:
