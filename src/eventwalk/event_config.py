@@ -100,10 +100,8 @@ class EventConfig:
     conform_pitch_error: Annotated[float, Range(0.0, 0.2, "m")] = 0.04
     """A held foot's CoP this far from its reference along the sole turns the foot at
     ``conform_pitch_speed`` (eq. A4 of control/stabilizer.py) [m]."""
-    conform_pitch_speed: Annotated[float, Range(0.0, 5.0, "rad/s")] = 0.0
+    conform_pitch_speed: Annotated[float, Range(0.0, 5.0, "rad/s")] = 1.5
     """Pitch speed of eq. (A4): the sole's unsupported end goes down (0: off) [rad/s]."""
-    conform_pitch_sides: Annotated[int, Range(-1, 1)] = 0
-    """Experiment: which ends eq. (A4) lowers: 1 the toe only, -1 the heel only, 0 both."""
     conform_pitch_max: Annotated[float, Range(0.0, 0.6, "rad")] = 0.35
     """Bound on a held foot's admittance pitch under eq. (A4) [rad]."""
     partial_foothold: bool = False

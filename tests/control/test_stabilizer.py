@@ -376,3 +376,4 @@ def test_pitch_beyond_the_papers_bound_returns_off_the_ground():
     lifted = _pinned_along(turned, 1, -0.05, contact=False)
     assert turned.state.hold_left_pitch == 0.0
     assert lifted == pytest.approx(pitched * (1.0 - 0.001 / 0.2), rel=1e-9) and lifted > 0.15
+

@@ -260,7 +260,6 @@ class _Gains(NamedTuple):
     conform_pitch_error: float
     conform_pitch_speed: float
     conform_pitch_max: float
-    conform_pitch_sides: float
     conform_touch: float
 
 
@@ -288,9 +287,8 @@ class Conform(NamedTuple):
     """``w_p``: the pitch speed of eq. (A4) [rad/s] (0: off)."""
     pitch_max: float = 0.0
     """Bound on a held foot's pitch under eq. (A4) [rad]."""
-    pitch_sides: float = 0.0
     touch: float = 0.0
-    """The sole switch force above which a sole area is loaded [N] (eq. A4)."""
+    """``F_s``: the sole switch force above which a sole area is loaded (eq. A4) [N]."""
 
 
 class _State(NamedTuple):
@@ -334,7 +332,7 @@ def _admittance(
     (_, _, torque_gain, torque_gain_roll, torque_tau, max_rotation, cop_back, cop_front,
      cop_side, _, _, _, _, _, _, _, _, weight, dt, conform_tau, conform_gain_roll,
      conform_error, conform_load, conform_share, conform_edge, edge_speed, pitch_error,
-     pitch_speed, pitch_max, sides, touch) = g  # fmt: skip
+     pitch_speed, pitch_max, touch) = g  # fmt: skip
     force_controlled, contact, share, ground_xy, cop_ref, fz, cop, sole = foot
     err_x = err_y = 0.0
     if force_controlled and contact:
@@ -366,7 +364,7 @@ def _admittance(
     # unsupported end down at w_p, to pitch_max
     lim_y = max_rotation
     if (hold_y > 0.0 and pitch_speed > 0.0 and abs(err_y) > pitch_error * fz
-            and err_y * sides >= 0.0 and (sole[1] if err_y > 0.0 else sole[0]) <= touch):
+            and (sole[1] if err_y > 0.0 else sole[0]) <= touch):
         r_y += (pitch_speed if err_y > 0.0 else -pitch_speed) * dt
         lim_y = pitch_max
     else:
@@ -384,7 +382,7 @@ def _force_difference(
     """``d(dz)/dt = K_F (dF_des - dF_meas) - dz / tau`` in double support, bounded in
     speed and size, with the touchdown's minimum lowering speed."""
     (_, _, _, _, _, _, _, _, _, force_gain, force_tau, max_dz_rate, max_dz, touchdown_force,
-     touchdown_speed, _, _, weight, dt, _, _, _, _, _, _, _, _, _, _, _, _) = g  # fmt: skip
+     touchdown_speed, _, _, weight, dt, _, _, _, _, _, _, _, _, _, _, _) = g  # fmt: skip
     dz -= dz * (dt / force_tau)
     # in double support the normal-force difference is controlled whether or not a foot
     # is sensed on the ground yet: an unloaded foot that should carry load is lowered
@@ -416,7 +414,7 @@ def _swing_lift(g: tuple[float, ...], z: float, foot: FootTask, both: bool) -> f
     lift is released (within ``swing_release`` s) and the force-difference law takes over.
     """
     (_, _, _, _, _, _, _, _, _, _, force_tau, _, max_dz, _, _, swing_gain, swing_release, _,
-     dt, _, _, _, _, _, _, _, _, _, _, _, _) = g  # fmt: skip
+     dt, _, _, _, _, _, _, _, _, _, _, _) = g  # fmt: skip
     release = dt / (swing_release if both else force_tau)
     z = z * (1.0 - release)
     if not foot[0] and foot[1]:

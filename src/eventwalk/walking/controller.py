@@ -160,7 +160,7 @@ class WalkingController:
                 ev.conform_tau, ev.conform_gain_roll, ev.conform_cop_error, ev.conform_load,
                 ev.conform_share, 0.5 * p.sole_width - ev.conform_edge_band,
                 ev.conform_edge_speed, ev.conform_pitch_error, ev.conform_pitch_speed,
-                ev.conform_pitch_max, ev.conform_pitch_sides, ev.contact_touch,
+                ev.conform_pitch_max, ev.contact_touch,
             ) if ev.ankle_conform and cfg.impact_enabled else None,
         )  # fmt: skip  (beyond the paper: a foot on tilted support keeps its tilt, A1-A3)
         self.foot_support = (
