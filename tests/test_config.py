@@ -122,7 +122,7 @@ def test_digest_of_the_defaults_is_unchanged() -> None:
     # the ankle conform, the edge hold, the glide from the estimated CoM, the heel lift, the
     # experimental F/T inertia switch, the capture step's triggers, the DCM feedback and the
     # conform's edge roll and the re-glide changed it)
-    assert RunConfig().digest() == "112004aac5c40dfb"
+    assert RunConfig().digest() == "15de35939251a43c"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

@@ -77,7 +77,9 @@ class EventConfig:
     ``conform_tau``, the roll gain ``conform_gain_roll``), so a sole across a tile's edge
     settles on both levels instead of staying on the edge; one pinned at its inner edge
     while the DCM feedback shifts the ZMP outwards rolls at ``conform_edge_speed`` (eq.
-    A3). Event-based modes only."""
+    A3); one whose CoP stays ``conform_pitch_error`` off along the sole while the end its
+    reference lies towards has its switch open (a heel on a drop's edge, a toe on a box)
+    turns that end down at ``conform_pitch_speed`` (eq. A4). Event-based modes only."""
     conform_tau: Annotated[float, Range(0.005, 100.0, "s")] = 2.0
     """Return time constant of a loaded foot's admittance rotation [s] (the paper's is
     ``ControlConfig.torque_tau``, 0.2 s)."""
@@ -98,12 +100,15 @@ class EventConfig:
     """Roll speed of a held foot whose CoP is pinned at its inner edge while the DCM
     feedback shifts the ZMP outwards: the outer side goes down (eq. A3; 0: off) [rad/s]."""
     conform_pitch_error: Annotated[float, Range(0.0, 0.2, "m")] = 0.04
-    """A held foot's CoP this far from its reference along the sole turns the foot at
+    """``e_p``: a held foot's CoP this far from its reference along the sole, while the sole
+    area on the reference's side carries at most ``contact_touch``, turns that end down at
     ``conform_pitch_speed`` (eq. A4 of control/stabilizer.py) [m]."""
     conform_pitch_speed: Annotated[float, Range(0.0, 5.0, "rad/s")] = 1.5
-    """Pitch speed of eq. (A4): the sole's unsupported end goes down (0: off) [rad/s]."""
+    """``w_p``: the pitch speed of eq. (A4), the sole's unsupported end going down (0: off)
+    [rad/s]."""
     conform_pitch_max: Annotated[float, Range(0.0, 0.6, "rad")] = 0.35
-    """Bound on a held foot's admittance pitch under eq. (A4) [rad]."""
+    """``phi_p``: the bound on a foot's admittance pitch under eq. (A4) (the paper's law keeps
+    ``ControlConfig.max_foot_rotation``) [rad]."""
     partial_foothold: bool = False
     """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): keep the ZMP on the part of a
     standing foot's sole that carries load when its CoP cannot reach the reference (a heel

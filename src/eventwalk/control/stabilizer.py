@@ -264,7 +264,7 @@ class _Gains(NamedTuple):
 
 
 class Conform(NamedTuple):
-    """The constants of eqs. (A1-A3) (``EventConfig.conform_*``, beyond the paper)."""
+    """The constants of eqs. (A1-A4) (``EventConfig.conform_*``, beyond the paper)."""
 
     tau: float
     """``tau_s``: the return time constant of a held axis [s]."""
@@ -326,7 +326,7 @@ def _admittance(
 ) -> tuple[float, float, float, float]:
     """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded; an axis
     held by eq. (A1) (``hold_* = 1``) integrates with ``tau_s`` (and ``K_T,s`` about x), or
-    about x at eq. (A3)'s fixed speed. ``shift_y``: eq. (X4)'s ``m g dp_y`` (only its sign,
+    about x at eq. (A3)'s fixed speed, about y at eq. (A4)'s. ``shift_y``: eq. (X4)'s ``m g dp_y`` (only its sign,
     the side of the DCM feedback's shift, is read); ``inner``: ``s``, the side of the other
     foot in y (+1 for the right foot, -1 for the left)."""
     (_, _, torque_gain, torque_gain_roll, torque_tau, max_rotation, cop_back, cop_front,
@@ -453,7 +453,7 @@ class Stabilizer:
         total_mass: the robot's mass [kg] (the desired total normal force is its weight).
         dt: the control cycle [s].
         swing_yield: whether a position-controlled swing foot yields to an early touch.
-        conform: the constants of eqs. (A1-A3) (beyond the paper); ``None``: the paper's
+        conform: the constants of eqs. (A1-A4) (beyond the paper); ``None``: the paper's
             law for every foot.
     """
 

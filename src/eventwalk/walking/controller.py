@@ -162,7 +162,7 @@ class WalkingController:
                 ev.conform_edge_speed, ev.conform_pitch_error, ev.conform_pitch_speed,
                 ev.conform_pitch_max, ev.contact_touch,
             ) if ev.ankle_conform and cfg.impact_enabled else None,
-        )  # fmt: skip  (beyond the paper: a foot on tilted support keeps its tilt, A1-A3)
+        )  # fmt: skip  (beyond the paper: a foot on tilted support keeps its tilt, A1-A4)
         self.foot_support = (
             FootSupportEstimator(ev, p, self.stabilizer.weight, self.dt)
             if ev.partial_foothold and cfg.impact_enabled else None
