@@ -326,9 +326,9 @@ def _admittance(
 ) -> tuple[float, float, float, float]:
     """``d(dphi)/dt = K_T (T_meas - T_des) - dphi / tau`` about x and y, bounded; an axis
     held by eq. (A1) (``hold_* = 1``) integrates with ``tau_s`` (and ``K_T,s`` about x), or
-    about x at eq. (A3)'s fixed speed, about y at eq. (A4)'s. ``shift_y``: eq. (X4)'s ``m g dp_y`` (only its sign,
-    the side of the DCM feedback's shift, is read); ``inner``: ``s``, the side of the other
-    foot in y (+1 for the right foot, -1 for the left)."""
+    about x at eq. (A3)'s fixed speed, about y at eq. (A4)'s. ``shift_y``: eq. (X4)'s
+    ``m g dp_y`` (only its sign, the side of the DCM feedback's shift, is read); ``inner``:
+    ``s``, the side of the other foot in y (+1 for the right foot, -1 for the left)."""
     (_, _, torque_gain, torque_gain_roll, torque_tau, max_rotation, cop_back, cop_front,
      cop_side, _, _, _, _, _, _, _, _, weight, dt, conform_tau, conform_gain_roll,
      conform_error, conform_load, conform_share, conform_edge, edge_speed, pitch_error,
