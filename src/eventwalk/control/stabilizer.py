@@ -73,10 +73,11 @@ The ideal pattern is modified in three steps every control cycle:
            d(dphi_y)/dt = w_p sign(T_y,meas - T_y,des) - dphi_y / tau_s              (A4)
 
    until that end's switch closes (it found the ground) or the error falls under ``e_p``.
-   On flat ground the end the CoP reference asks for is on the ground (its switch closed),
-   and a sole pinned at its own end (a robot leaning on its heel) is not turned: there the
-   moment law acts alone. A pitch beyond 0.15 rad returns with the paper's ``tau`` once the
-   foot leaves the ground.
+   On flat ground the end to be lowered is on the ground or a few millimetres above it:
+   its switch closes within a few cycles and the moment law takes over. An end that carries
+   load is never turned down (a robot leaning back on its heel, asked for a CoP further
+   back). A pitch beyond 0.15 rad returns with the paper's ``tau`` once the foot leaves the
+   ground.
    Each foot's reference CoP is first clipped into its sole less a margin
    (``cop_back``/``cop_front``/``cop_side``): in the first and the last double support one
    end of the ZMP ramp lies between the feet, and a CoP the sole cannot produce would only
