@@ -66,8 +66,8 @@ class ContactDetector:
         self.inertia = inertia
 
     def update(self, s: SensorRecord) -> Contact:
-        hl, tl = _pair(s.sole_left)
-        hr, tr = _pair(s.sole_right)
+        hl, tl = sole_forces(s.sole_left)
+        hr, tr = sole_forces(s.sole_right)
         fl, fr = float(s.ft_left.force[2]), float(s.ft_right.force[2])
         if self.inertia is not None:
             dl, dr = self.inertia.update(s.q, s.imu_accel)
@@ -80,8 +80,8 @@ class ContactDetector:
         )
 
 
-def _pair(a: FloatArray) -> tuple[float, float]:
-    """A sole reading ``(heel, toe)`` as floats."""
+def sole_forces(a: FloatArray) -> tuple[float, float]:
+    """A sole switch reading ``(heel, toe)`` [N] as plain floats."""
     if type(a) is np.ndarray:
         h, t = a.tolist()
         return float(h), float(t)

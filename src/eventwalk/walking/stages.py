@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from eventwalk.control.contact import Contact
+from eventwalk.control.contact import Contact, sole_forces
 from eventwalk.control.estimation import Estimate
 from eventwalk.control.foot_support import FootSupport
 from eventwalk.control.kinematics import Rows9, rpy_to_rows
@@ -21,7 +21,7 @@ from eventwalk.phases.base import Command, PhaseFeedback
 from eventwalk.planning.leg_reach import LegMargins, LegReach, margins
 from eventwalk.planning.three_mass import ThreeMassParams
 from eventwalk.planning.timeline import Timeline
-from eventwalk.records import FloatArray, SensorRecord
+from eventwalk.records import SensorRecord
 from eventwalk.robot.params import RobotParams
 from eventwalk.types import LEFT, RIGHT, SIDES, PhaseName, Side
 from eventwalk.walking.telemetry import Telemetry
@@ -111,12 +111,6 @@ def cop_refs(t: float, cmd: Command, timeline: Timeline) -> tuple[XY, XY]:
     return out[0], out[1]
 
 
-def _pair(sole: FloatArray) -> XY:
-    """A sole's two switch forces ``(heel, toe)`` as plain floats."""
-    heel, toe = sole.tolist()
-    return float(heel), float(toe)
-
-
 def stabilizer_tasks(
     s: SensorRecord, cmd: Command, contact: Contact, est: Estimate,
     lowering: SwingLowering | None, cop_ref: tuple[XY, XY],
@@ -134,11 +128,11 @@ def stabilizer_tasks(
         Inclination(math.radians(est.roll_deg), math.radians(est.pitch_deg), gyro[0], gyro[1]),
         FootTask(
             force[LEFT], contact.state[LEFT], load_left, (fl[0], fl[1]),
-            cop_ref[0], est.fz_left, est.cop_left, _pair(s.sole_left),
+            cop_ref[0], est.fz_left, est.cop_left, sole_forces(s.sole_left),
         ),
         FootTask(
             force[RIGHT], contact.state[RIGHT], 1.0 - load_left, (fr[0], fr[1]),
-            cop_ref[1], est.fz_right, est.cop_right, _pair(s.sole_right),
+            cop_ref[1], est.fz_right, est.cop_right, sole_forces(s.sole_right),
         ),
     )  # fmt: skip
 
