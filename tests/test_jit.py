@@ -1,12 +1,18 @@
-"""``eventwalk.jit``: fused multiply-add, compiled and interpreted, rounds once."""
+"""``eventwalk.jit``: fused multiply-add, compiled and interpreted, rounds once; the kernel
+cache is one directory per version of the package's sources."""
 
 from __future__ import annotations
 
 import math
+import os
 from fractions import Fraction
+from pathlib import Path
 
+import numba
 import numpy as np
+import pytest
 
+from eventwalk import jit as jit_module
 from eventwalk.jit import fma, jit
 
 
@@ -44,3 +50,45 @@ def test_fma_of_zeros_and_non_finite_values() -> None:
         assert math.isnan(f(math.nan, 1.0, 1.0))
         assert f(1e308, 10.0, -1e308) == math.inf  # 9e308 overflows
         assert f(1e308, 2.0, -1.5e308) == _exact(1e308, 2.0, -1.5e308)  # only the product does
+
+
+def test_source_digest_follows_every_file_of_the_package(tmp_path: Path) -> None:
+    pkg = tmp_path / "pkg"
+    (pkg / "sub").mkdir(parents=True)
+    (pkg / "a.py").write_text("X = 1\n")
+    (pkg / "sub" / "b.py").write_text("Y = 2\n")
+    first = jit_module._source_digest(pkg)
+    assert jit_module._source_digest(pkg) == first and len(first) == 16
+    (pkg / "sub" / "b.py").write_text("Y = 3\n")  # a constant another kernel may read
+    second = jit_module._source_digest(pkg)
+    assert second != first
+    (pkg / "sub" / "b.py").write_text("Y = 2\n")
+    assert jit_module._source_digest(pkg) == first
+    (pkg / "c.txt").write_text("not a source")
+    assert jit_module._source_digest(pkg) == first
+
+
+def test_cache_dir_is_the_digests_and_keeps_the_newest_others(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path))
+    for i in range(6):  # other source versions, numba-v0 the oldest
+        old = tmp_path / f"numba-v{i}"
+        old.mkdir()
+        os.utime(old, (1000.0 + i, 1000.0 + i))
+    (tmp_path / "theirs").mkdir()  # not ours: left alone
+    here = jit_module._cache_dir()
+    assert here == tmp_path / f"numba-{jit_module._source_digest()}" and here.is_dir()
+    kept = sorted(p.name for p in tmp_path.iterdir())
+    assert kept == sorted([here.name, "numba-v2", "numba-v3", "numba-v4", "numba-v5", "theirs"])
+
+
+def test_jit_leaves_numbas_cache_setting_as_it_found_it() -> None:
+    before = numba.config.CACHE_DIR  # type: ignore[attr-defined]
+
+    @jit
+    def twice(x: float) -> float:
+        return 2.0 * x
+
+    assert twice(1.5) == 3.0
+    assert numba.config.CACHE_DIR == before  # type: ignore[attr-defined]
