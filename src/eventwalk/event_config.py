@@ -73,7 +73,7 @@ class EventConfig:
     ankle_conform: bool = True
     """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): a loaded foot whose CoP misses
     its reference by ``conform_cop_error`` keeps the tilt its torque admittance finds until
-    it lifts (eqs. A1-A2 of control/stabilizer.py: the return time constant
+    it lifts (eqs. A1-A2 of control/foot_admittance.py: the return time constant
     ``conform_tau``, the roll gain ``conform_gain_roll``), so a sole across a tile's edge
     settles on both levels instead of staying on the edge; one pinned at its inner edge
     while the DCM feedback shifts the ZMP outwards rolls at ``conform_edge_speed`` (eq.
@@ -95,14 +95,15 @@ class EventConfig:
     support the CoP runs off its reference on flat ground too)."""
     conform_edge_band: Annotated[float, Range(0.0, 0.1, "m")] = 0.015
     """A held foot's CoP within this of the sole's inner side edge is pinned there (eq. A3
-    of control/stabilizer.py) [m]."""
+    of control/foot_admittance.py) [m]."""
     conform_edge_speed: Annotated[float, Range(0.0, 5.0, "rad/s")] = 1.5
     """Roll speed of a held foot whose CoP is pinned at its inner edge while the DCM
     feedback shifts the ZMP outwards: the outer side goes down (eq. A3; 0: off) [rad/s]."""
     conform_pitch_error: Annotated[float, Range(0.0, 0.2, "m")] = 0.04
-    """``e_p``: a held foot's CoP this far from its reference along the sole, while the sole
-    area on the reference's side carries at most ``contact_touch``, turns that end down at
-    ``conform_pitch_speed`` (eq. A4 of control/stabilizer.py) [m]."""
+    """``e_p``: a held foot standing alone whose CoP is this far from its reference along
+    the sole, while the sole area on the reference's side carries at most
+    ``contact_touch``, turns that end down at ``conform_pitch_speed`` (eq. A4 of
+    control/foot_admittance.py) [m]."""
     conform_pitch_speed: Annotated[float, Range(0.0, 5.0, "rad/s")] = 1.5
     """``w_p``: the pitch speed of eq. (A4), the sole's unsupported end going down (0: off)
     [rad/s]."""

@@ -211,7 +211,7 @@ def _side_loaded_stream(ctl: WalkingController, t_end: float) -> float:
 
 @pytest.mark.parametrize("mode", ["normal", "impact+glide"])
 def test_a_side_loaded_stance_foot_keeps_its_tilt_in_the_event_modes(mode: str) -> None:
-    # eqs. (A1, A2) of control/stabilizer.py: held in the event-based modes only; the
+    # eqs. (A1, A2) of control/foot_admittance.py: held in the event-based modes only; the
     # paper's law (switch off, or the clock-timed mode) settles at K_T tau dT
     _, _, t0, t1 = first_ssp(controller(mode))
     t_end = t0 + 0.6 * (t1 - t0)
