@@ -7,7 +7,7 @@ the kinematics is :func:`eventwalk.control.leg_fk.forward_feet` (closed form) an
 comes from the controller's *own* copy of the MuJoCo model (``compile_model(params)``,
 ``mj_kinematics`` on a private ``MjData``, about 3 us). The scalar maths of a cycle (the
 anchored kinematics here, the wrenches, CoPs and ZMP in :mod:`~eventwalk.control.wrench`) is
-compiled by numba (:data:`~eventwalk.control.kinematics.jit`): two compiled calls and one
+compiled by numba (:func:`~eventwalk.jit.jit`): two compiled calls and one
 ``mj_kinematics`` per :meth:`StateEstimator.update`.
 """
 
@@ -27,12 +27,12 @@ from eventwalk.control.kinematics import (
     as_f64,
     as_floats,
     as_vec3,
-    jit,
     quat_to_rows,
 )
 from eventwalk.control.leg_fk import _feet
 from eventwalk.control.leg_geometry import _geom, _q_array
 from eventwalk.control.wrench import MIN_FOOT_FORCE, XY, _measure
+from eventwalk.jit import jit
 from eventwalk.records import SensorRecord
 from eventwalk.robot.params import N_JOINTS, RobotParams
 from eventwalk.types import GRAVITY, LEFT, RIGHT, SIDES, FloatArray, Side

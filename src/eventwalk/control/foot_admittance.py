@@ -85,7 +85,7 @@ instead of letting it push the robot over. That yield is a response to early con
 so it is off (``swing_yield=False``) in the paper's ``normal`` mode, whose swing foot is
 purely position controlled ("without either EC or LC response", method.md §6.3).
 
-The laws are scalar code compiled by numba (:data:`~eventwalk.control.kinematics.jit`),
+The laws are scalar code compiled by numba (:func:`~eventwalk.jit.jit`),
 called once a cycle by control/stabilizer.py's compiled step with :class:`Gains` and each
 foot's :class:`FootTask`.
 """
@@ -101,7 +101,7 @@ from eventwalk.control.foot_moment import (
     desired_foot_moment,
     measured_foot_moment,
 )
-from eventwalk.control.kinematics import jit
+from eventwalk.jit import jit
 
 
 class FootTask(NamedTuple):
@@ -184,7 +184,7 @@ class Gains(NamedTuple):
     dt: float
     conform_tau: float
     conform_gain_roll: float
-    conform_error: float
+    conform_cop_error: float
     conform_load: float
     conform_share: float
     conform_edge: float
@@ -216,9 +216,9 @@ def foot_rotation(
         err_x, err_y = meas_x - des_x, meas_y - des_y
         # (A1): a loaded foot whose CoP misses its reference by e_c holds that axis
         if foot.share >= g.conform_share and foot.fz >= g.conform_load * g.weight:
-            if abs(err_x) > g.conform_error * foot.fz:
+            if abs(err_x) > g.conform_cop_error * foot.fz:
                 hold_x = 1.0
-            if abs(err_y) > g.conform_error * foot.fz:
+            if abs(err_y) > g.conform_cop_error * foot.fz:
                 hold_y = 1.0
     else:
         hold_x = hold_y = 0.0

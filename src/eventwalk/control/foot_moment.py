@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 
 from eventwalk.config import ControlConfig
-from eventwalk.control.kinematics import jit
+from eventwalk.jit import jit
 
 XY = tuple[float, float]
 """A horizontal point or moment ``(x, y)``."""

@@ -10,7 +10,7 @@ yaw comes from ``atan2`` and stays near 0 for straight walking, so the solution 
 continuous.
 
 The kinematics proper (one leg's IK, the range clip) is scalar ``math`` on float tuples,
-compiled once by numba (:data:`~eventwalk.control.kinematics.jit`: a fresh process loads the
+compiled once by numba (:func:`~eventwalk.jit.jit`: a fresh process loads the
 cached machine code); :func:`solve` makes one compiled call. ``benchmarks/bench_ik.py``
 times it.
 """
@@ -26,7 +26,7 @@ from numpy.typing import ArrayLike
 
 from eventwalk.control.kinematics import Rows9 as Mat
 from eventwalk.control.kinematics import Vec3 as Vec
-from eventwalk.control.kinematics import as_rows9, as_vec3, jit
+from eventwalk.control.kinematics import as_rows9, as_vec3
 from eventwalk.control.leg_fk import _pelvis
 from eventwalk.control.leg_geometry import (
     _COS_KNEE_HI,
@@ -44,6 +44,7 @@ from eventwalk.control.leg_geometry import (
     _Geom,
     _geom,
 )
+from eventwalk.jit import jit
 from eventwalk.robot.params import JOINT_NAMES, N_JOINTS, RobotParams
 from eventwalk.types import FloatArray
 

@@ -40,7 +40,6 @@ __all__ = [
     "as_floats",
     "as_rows9",
     "as_vec3",
-    "jit",
     "matrix_to_quat",
     "matrix_to_rpy",
     "matrix_to_ypr",

@@ -18,7 +18,7 @@ Positions are 3-tuples and rotations row-major 9-tuples inside (arrays are accep
 converted once); :func:`forward_feet` returns tuples.
 
 The chain (pelvis, one leg's chain of frames) is scalar ``math`` on float tuples, compiled
-once by numba (:data:`~eventwalk.control.kinematics.jit`: a fresh process loads the cached
+once by numba (:func:`~eventwalk.jit.jit`: a fresh process loads the cached
 machine code); :func:`forward_feet` and :func:`leg_frames` make one compiled call each, and
 the IK (:mod:`~eventwalk.control.ik`) and the state estimator call the kernels.
 ``benchmarks/bench_ik.py`` times them. The constants: :mod:`~eventwalk.control.leg_geometry`.
@@ -34,7 +34,7 @@ from numpy.typing import ArrayLike
 
 from eventwalk.control.kinematics import Rows9 as Mat
 from eventwalk.control.kinematics import Vec3 as Vec
-from eventwalk.control.kinematics import as_rows9, as_vec3, jit
+from eventwalk.control.kinematics import as_rows9, as_vec3
 from eventwalk.control.leg_geometry import (
     _HALF_SPACING,
     _IL,
@@ -45,6 +45,7 @@ from eventwalk.control.leg_geometry import (
     _geom,
     _q_array,
 )
+from eventwalk.jit import jit
 from eventwalk.robot.params import RobotParams
 from eventwalk.types import FloatArray
 

@@ -3,7 +3,7 @@ forward kinematics (:mod:`~eventwalk.control.leg_fk`) and the inverse kinematics
 (:mod:`~eventwalk.control.ik`): the legs' lengths and the knee's range as one vector for the
 compiled kernels, the joints' software ranges and the default pose, built once per robot and
 cached; the joint vector's check and the range clip (compiled,
-:data:`~eventwalk.control.kinematics.jit`).
+:func:`~eventwalk.jit.jit`).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from eventwalk.control.kinematics import jit
+from eventwalk.jit import jit
 from eventwalk.robot.params import JOINT_NAMES, LEG_JOINTS, N_JOINTS, RobotParams
 from eventwalk.types import FloatArray
 

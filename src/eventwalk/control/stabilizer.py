@@ -28,7 +28,7 @@ The ideal pattern is modified in three steps every control cycle:
    the feet moved by ``-dz/2`` (left) and ``+dz/2`` (right); a position-controlled swing
    foot that touches early yields, ``d(dz_s)/dt = K_S F_s - dz_s / tau``.
 
-The laws are scalar code compiled by numba (:data:`~eventwalk.control.kinematics.jit`):
+The laws are scalar code compiled by numba (:func:`~eventwalk.jit.jit`):
 :meth:`Stabilizer.update` is one compiled call that takes the gains, the last cycle's state
 and this cycle's records as plain tuples and returns the new state and the offsets.
 """
@@ -48,7 +48,7 @@ from eventwalk.control.foot_admittance import (
     swing_lift,
 )
 from eventwalk.control.foot_moment import XY
-from eventwalk.control.kinematics import jit
+from eventwalk.jit import jit
 from eventwalk.types import GRAVITY, LEFT, RIGHT, Side
 
 __all__ = [
@@ -60,6 +60,13 @@ __all__ = [
     "Stabilizer",
     "inclination_moment",
 ]
+
+_CONFIG_GAINS = (
+    "incl_kp", "incl_kd", "torque_gain", "torque_gain_roll", "torque_tau",
+    "max_foot_rotation", "cop_back", "cop_front", "cop_side", "force_gain", "force_tau",
+    "max_foot_dz_rate", "max_foot_dz", "touchdown_force", "touchdown_speed", "swing_release",
+)
+"""The fields of :class:`Gains` that are :class:`~eventwalk.config.ControlConfig`'s, by name."""
 
 
 class Inclination(NamedTuple):
@@ -177,14 +184,13 @@ class Stabilizer:
         """``K_S`` in use: the config's, or 0 when the swing foot does not yield."""
         self.weight = total_mass * GRAVITY
         self.dt = dt
+        if conform is None:  # no axis is ever held (e_c = inf)
+            conform = Conform(cfg.torque_tau, cfg.torque_gain_roll, math.inf, math.inf, math.inf)
         gains = Gains(
-            cfg.incl_kp, cfg.incl_kd, cfg.torque_gain, cfg.torque_gain_roll, cfg.torque_tau,
-            cfg.max_foot_rotation, cfg.cop_back, cfg.cop_front, cfg.cop_side, cfg.force_gain,
-            cfg.force_tau, cfg.max_foot_dz_rate, cfg.max_foot_dz, cfg.touchdown_force,
-            cfg.touchdown_speed, self.swing_gain, cfg.swing_release, self.weight, dt,
-            *(conform if conform is not None  # else no axis is ever held (e_c = inf)
-              else Conform(cfg.torque_tau, cfg.torque_gain_roll, math.inf, math.inf, math.inf)),
-        )  # fmt: skip
+            **{name: getattr(cfg, name) for name in _CONFIG_GAINS},
+            swing_gain=self.swing_gain, weight=self.weight, dt=dt,
+            **{f"conform_{name}": value for name, value in conform._asdict().items()},
+        )
         self._gains = tuple(float(v) for v in gains)
         self._state: tuple[float, ...] = (
             0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.5, 0.0, 0.0, 0.0, 0.0,

@@ -16,7 +16,7 @@ pressure on the plane ``z = z0`` is the point where the moment's horizontal part
     p_y = p_s,y + ( tau_x - f_y d) / f_z
 
 The scalar maths (the wrenches, CoPs and ZMP) is compiled by numba
-(:data:`~eventwalk.control.kinematics.jit`): ``_measure`` is one of the state estimator's two
+(:func:`~eventwalk.jit.jit`): ``_measure`` is one of the state estimator's two
 compiled calls per cycle (:mod:`~eventwalk.control.estimation`); the public functions below
 call the same compiled kernels.
 """
@@ -29,7 +29,8 @@ from typing import NamedTuple
 import numpy as np
 from numpy.typing import ArrayLike
 
-from eventwalk.control.kinematics import Rows9, Vec3, as_f64, as_rows9, as_vec3, jit
+from eventwalk.control.kinematics import Rows9, Vec3, as_f64, as_rows9, as_vec3
+from eventwalk.jit import jit
 from eventwalk.records import Wrench
 from eventwalk.types import FloatArray
 
