@@ -121,8 +121,8 @@ def test_digest_of_the_defaults_is_unchanged() -> None:
     # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper;
     # the ankle conform, the edge hold, the glide from the estimated CoM, the heel lift, the
     # experimental F/T inertia switch, the capture step's triggers, the DCM feedback and the
-    # conform's edge roll and the re-glide changed it)
-    assert RunConfig().digest() == "15de35939251a43c"
+    # conform's edge roll, the re-glide and the capture step's C4x changed it)
+    assert RunConfig().digest() == "a3d505e5f9c75fdd"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

@@ -170,6 +170,10 @@ class EventConfig:
     """Eq. C5 admits a late touchdown too, for a CoM that lags along the walk only (the
     foothold moves back, not sideways): after a glide whose foot landed further ahead than
     the CoM's energy carries it."""
+    capture_lag_after_early: bool = True
+    """Eq. C4x: on a stance foot that touched down early, a CoM lagging along the walk moves
+    the foothold back by its DCM error alone, without eq. C4's pinned ZMP (a step up found:
+    the CoM must climb onto it; phases/capture_step.py)."""
     capture_filter: Annotated[float, Range(0.001, 1.0, "s")] = 0.02
     """Time constant of the CoM error's rate filter [s]; the foothold moves from
     ``capture_settle + capture_filter`` into the SSP."""

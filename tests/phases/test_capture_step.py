@@ -191,3 +191,42 @@ def test_after_a_late_touchdown_nothing_else_moves_it(drift: str) -> None:
         after = walk(m, 2, com, lambda tau: (0.0, 0.0), Touchdown.LATE)
     for a, b in zip(after, base, strict=True):
         np.testing.assert_allclose(a, b, atol=1e-15)
+
+
+@pytest.mark.parametrize("switch", [True, False])
+def test_after_an_early_touchdown_a_lagging_com_alone_moves_the_foothold_back(
+    switch: bool,
+) -> None:
+    """Eq. (C4x): the ZMP follows its reference (no C4), the CoM lags: back, not sideways."""
+    base = [f.pos.copy() for f in make().pattern.footsteps]
+    m = make(capture_lag_after_early=switch)
+    after = walk(m, 2, lagging, lambda tau: (0.0, 0.0), Touchdown.EARLY)
+    shift = after[2] - base[2]
+    if switch:
+        assert -0.15 - 1e-12 <= shift[0] < -0.05 and shift[1] == pytest.approx(0.0)
+        for j in (3, 4):
+            np.testing.assert_allclose(after[j] - base[j], shift, atol=1e-12)
+    else:
+        np.testing.assert_allclose(shift, 0.0, atol=1e-15)
+
+
+def test_eq_c4x_moves_the_foothold_as_c4_would_with_the_zmp_pinned() -> None:
+    """C4x saturates in the same cycle as C4 with the ZMP pinned ahead: the same footholds,
+    bit for bit."""
+    alone = walk(make(), 2, lagging, lambda tau: (0.0, 0.0), Touchdown.EARLY)
+    pinned = walk(make(capture_lag_after_early=False), 2, lagging, zmp_ahead, Touchdown.EARLY)
+    for a, b in zip(alone, pinned, strict=True):
+        np.testing.assert_array_equal(a, b)
+    assert alone[2][0] != make().pattern.footsteps[2].pos[0]
+
+
+@pytest.mark.parametrize(("touchdown", "com"), [
+    (Touchdown.NOMINAL, "lagging"), (Touchdown.EARLY, "ahead"),
+])
+def test_eq_c4x_needs_an_early_touchdown_and_a_lagging_com(touchdown: Touchdown, com: str) -> None:
+    m = make()
+    base = [f.pos.copy() for f in m.pattern.footsteps]
+    after = walk(m, 2, lagging if com == "lagging" else falling_forward,
+                 lambda tau: (0.0, 0.0), touchdown)
+    for a, b in zip(after, base, strict=True):
+        np.testing.assert_allclose(a, b, atol=1e-15)

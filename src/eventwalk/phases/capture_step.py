@@ -30,6 +30,13 @@ linear inverted pendulum's divergent component of motion (DCM, "capture point"),
   of that away while the ZMP may still sit on the side the error needs (rough course 34 of
   seed 0: the CoP at the tile's edge, 4 cm off its reference, then at the sole's inner
   edge, while the CoM drifts 10 cm sideways in one SSP; docs/robustness.md, section 1);
+* along the walk after an early touchdown (``capture_lag_after_early``), a CoM that lags,
+  ``e_xi,x < -capture_deadband``, fires it alone too, from ``capture_zmp_time`` into the
+  measurement (C4x): a foot that touched early found a step up, and the CoM must climb
+  onto it. On stairs up the found heights are off by centimetres and the CoM lags as the
+  robot climbs while the stance foot's ZMP follows its reference (or the foot turns on an
+  edge), so C4 does not fire (stairs-up course 20 of seed 0 falls back without C4x and
+  climbs with it; docs/robustness.md, section 1);
 * and only on a stance foot whose touchdown was ``nominal`` or, with
   ``capture_after_early``, ``early`` (C5): a heel on an edge lands on time, a foot on a
   tile's edge early. After a late contact the glide has already answered, and the CoM's
@@ -109,6 +116,9 @@ class CaptureStep:
         """The stance foot of the running step touched down as eq. (C5) asks."""
         self.lag_only = False
         """It touched down late: only a CoM lagging along the walk moves the foothold."""
+        self.lag_alone = False
+        """It touched down early: a CoM lagging along the walk moves the foothold without
+        eq. (C4) (C4x)."""
 
     def dcm_error(self) -> tuple[float, float]:
         """Eq. (C2) of the latest error."""
@@ -140,7 +150,9 @@ class CaptureStep:
             self.saturated = [0.0, 0.0]
             self.armed = armed_by_touchdown(ctx, cur.step - 1, ev.capture_after_early,
                                             ev.capture_after_late)
-            self.lag_only = self.armed and ctx.touchdown(cur.step - 1) == Touchdown.LATE
+            kind = ctx.touchdown(cur.step - 1)
+            self.lag_only = self.armed and kind == Touchdown.LATE
+            self.lag_alone = ev.capture_lag_after_early and kind == Touchdown.EARLY
         if not self.armed:
             return False
         t_in = ctx.t - cur.t0
@@ -154,6 +166,7 @@ class CaptureStep:
         for i in (0, 1):  # eq. (C4): the ZMP is pinned on the wrong side of its reference
             lags = xi[i] * z_err[i] < 0.0 and abs(z_err[i]) > ev.capture_zmp_error
             lags = lags or (i == 1 and ev.capture_sideways)  # (C4y): sideways, e_xi alone
+            lags = lags or (i == 0 and self.lag_alone and xi[0] < 0.0)  # (C4x)
             if self.lag_only and (i == 1 or xi[0] >= 0.0):  # (C5) after a late touchdown
                 lags = False
             self.saturated[i] = self.saturated[i] + self.dt if lags else 0.0
