@@ -36,6 +36,7 @@ and this cycle's records as plain tuples and returns the new state and the offse
 from __future__ import annotations
 
 import math
+from dataclasses import fields
 from typing import NamedTuple, TypeVar
 
 from eventwalk.config import ControlConfig
@@ -61,12 +62,10 @@ __all__ = [
     "inclination_moment",
 ]
 
-_CONFIG_GAINS = (
-    "incl_kp", "incl_kd", "torque_gain", "torque_gain_roll", "torque_tau",
-    "max_foot_rotation", "cop_back", "cop_front", "cop_side", "force_gain", "force_tau",
-    "max_foot_dz_rate", "max_foot_dz", "touchdown_force", "touchdown_speed", "swing_release",
-)
-"""The fields of :class:`Gains` that are :class:`~eventwalk.config.ControlConfig`'s, by name."""
+_CONFIG_GAINS = tuple(
+    name for name in Gains._fields if name in {f.name for f in fields(ControlConfig)})
+"""The fields of :class:`Gains` that are :class:`~eventwalk.config.ControlConfig`'s (the
+rest are built by :class:`Stabilizer`; a field of neither is a ``TypeError`` there)."""
 
 
 class Inclination(NamedTuple):

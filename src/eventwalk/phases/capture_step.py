@@ -152,7 +152,8 @@ class CaptureStep:
                                             ev.capture_after_late)
             kind = ctx.touchdown(cur.step - 1)
             self.lag_only = self.armed and kind == Touchdown.LATE
-            self.lag_alone = ev.capture_lag_after_early and kind == Touchdown.EARLY
+            self.lag_alone = (self.armed and ev.capture_lag_after_early
+                              and kind == Touchdown.EARLY)
         if not self.armed:
             return False
         t_in = ctx.t - cur.t0
