@@ -121,8 +121,9 @@ def test_digest_of_the_defaults_is_unchanged() -> None:
     # sweeps recompute); the validation layer must not (issue 9: the switches beyond the paper;
     # the ankle conform, the edge hold, the glide from the estimated CoM, the heel lift, the
     # experimental F/T inertia switch, the capture step's triggers, the DCM feedback and the
-    # conform's edge roll, the re-glide and the capture step's C4x changed it)
-    assert RunConfig().digest() == "a3d505e5f9c75fdd"
+    # conform's edge roll, the re-glide, the capture step's C4x and the stop at contact
+    # changed it)
+    assert RunConfig().digest() == "e7c74612feda8893"
     assert RunConfig(mode="impact").digest() != RunConfig().digest()
 
 

@@ -35,18 +35,19 @@ def test_paper_config_turns_switches_off() -> None:
 def test_the_switches_of_issue_9_are_listed() -> None:
     on_by_default = {"events.capture_step", "events.stub_relift", "events.ankle_conform",
                      "events.glide_estimated_com", "events.edge_hold", "events.heel_lift",
-                     "events.stance_hold", "events.dcm_feedback", "events.reglide"}
+                     "events.stance_hold", "events.dcm_feedback", "events.reglide",
+                     "events.stop_at_contact"}
     assert set(BEYOND_PAPER) == on_by_default | {"events.partial_foothold",
                                                  "events.glide_deadband", "events.ft_inertia"}
     assert set(EXPERIMENTAL) <= set(BEYOND_PAPER)
     # the capture step, the stub response, the ankle conform, the glide from the estimated
-    # CoM, the edge hold, the heel lift, the stance hold, the DCM feedback and the re-glide
-    # are on by default, the other three experimental
+    # CoM, the edge hold, the heel lift, the stance hold, the DCM feedback, the re-glide and
+    # the stop at contact are on by default, the other three experimental
     assert set(BEYOND_PAPER) - set(EXPERIMENTAL) == on_by_default
     ev = RunConfig().events
     assert ev.capture_step and ev.stub_relift and ev.ankle_conform and ev.edge_hold
     assert ev.glide_estimated_com and ev.heel_lift and ev.dcm_feedback and ev.stance_hold
-    assert ev.reglide
+    assert ev.reglide and ev.stop_at_contact
     assert ev.glide_estimated_com
     assert not ev.partial_foothold and not ev.glide_deadband and not ev.ft_inertia
     paper = paper_config(RunConfig()).events

@@ -70,6 +70,12 @@ class EventConfig:
     stop_time: Annotated[float, Range(0.001, 0.5, "s")] = 0.05
     """Duration of the impact phase's stop trajectory of the swing foot [s] (at most the
     rest of the SSP)."""
+    stop_at_contact: bool = True
+    """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): the impact phase's stop
+    trajectory ends at the height where the foot touched (eq. I1 of phases/impact.py)
+    instead of the least-jerk end below it, so a foot that hits ground it did not expect
+    at speed is not driven into it and does not lift the robot off its stance foot.
+    Event-based modes only."""
     ankle_conform: bool = True
     """Beyond the paper (``eventwalk.paper.BEYOND_PAPER``): a loaded foot whose CoP misses
     its reference by ``conform_cop_error`` keeps the tilt its torque admittance finds until

@@ -44,6 +44,7 @@ BEYOND_PAPER: tuple[str, ...] = (
     "events.glide_deadband",
     "events.dcm_feedback",
     "events.reglide",
+    "events.stop_at_contact",
 )
 """Dotted :class:`RunConfig` field names (``section.field``) of the responses beyond the
 paper; each is a ``bool``, ``True`` by default unless it is in :data:`EXPERIMENTAL`."""

@@ -105,16 +105,17 @@ def test_normal_mode_has_no_edge_hold() -> None:
 
 
 def test_an_early_touchdown_below_the_minimum_rise_is_not_held() -> None:
-    # the swing foot touches at 80 % of its SSP: the stop trajectory ends 9.2 mm above the
-    # stance foot's foothold; held with hold_min_rise 5 mm (the default), not with 1 cm
+    # the swing foot touches at 80 % of its SSP, 15.6 mm above the stance foot's foothold,
+    # where the stop trajectory ends (eq. I1 of phases/impact.py; the least-jerk end would
+    # be 9.2 mm); held with hold_min_rise 5 mm (the default), not with 2 cm
     assert RunConfig().events.hold_min_rise == 0.005
-    for min_rise, held in ((0.005, True), (0.01, False)):
+    for min_rise, held in ((0.005, True), (0.02, False)):
         m = make(min_rise=min_rise)
         dsp = segment(m, "DSP", 2)
         t_in = round(dsp.t0 + 0.05, 3)
         t = drive(m, 0.0, t_in - 0.5 * DT, early_step=1)
         fs = m.pattern.footsteps
-        assert float(fs[1].pos[2]) - float(fs[0].pos[2]) == pytest.approx(0.0092, abs=5e-4)
+        assert float(fs[1].pos[2]) - float(fs[0].pos[2]) == pytest.approx(0.0156, abs=5e-4)
         t1, plan = segment(m, "DSP", 2).t1, m.pattern.plan
         drive(m, t, t_in + 0.005, report_at=t_in, report=((fs[1].side, FootSupport(0.02, 0.15)),))
         assert (segment(m, "DSP", 2).t1 == pytest.approx(t1 + 0.16)) is held

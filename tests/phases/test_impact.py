@@ -80,3 +80,38 @@ def test_otherwise_the_dsp_follows_the_impact_phase(
     phases, _ = walk(m, touch, hold, 0.06)
     assert compress(phases)[:3] == [PhaseName.SSP, PhaseName.IMPACT, PhaseName.DSP]
     assert PhaseName.GLIDE not in phases
+
+
+@pytest.mark.parametrize(
+    ("touch", "stop_at_contact", "at_contact"),
+    [
+        (0.08, False, False),  # the paper's least-jerk end
+        (0.08, True, True),  # an early touchdown: eq. (I1)
+        (0.02, True, False),  # a nominal one (within nominal_window, 40 ms): as the paper
+    ],
+)
+def test_the_stop_ends_where_the_foot_touched_after_an_early_touchdown(
+    touch: float, stop_at_contact: bool, at_contact: bool
+) -> None:
+    m = make_machine("impact", stop_at_contact=stop_at_contact)
+    seg = next(s for s in m.pattern.timeline.segments if s.kind == "SSP" and s.step == STEP)
+    t_on = seg.t1 - touch
+    t = 0.0
+    while t < t_on:  # the cycle the contact is first seen on (walk's time grid)
+        t = round(t + DT, 9)
+    p, v, a = seg.swing_at(t)  # the commanded swing state then (no override yet)
+    if touch > m.cfg.events.nominal_window:
+        assert v[2] < -0.05  # still descending: the two ends differ by > 1 mm
+    phases, stop_z = walk(m, touch, 0.2, 0.06)
+    assert PhaseName.IMPACT in phases
+    T = min(m.cfg.events.stop_time, seg.t1 - t)  # the stop lasts at most the rest of the SSP
+    least_jerk = p[2] + v[2] * T / 2 + a[2] * T * T / 12
+    assert stop_z == pytest.approx(p[2] if at_contact else least_jerk, abs=1e-9)
+    # along the ground the least-jerk end all the same
+    end = m.pattern.footsteps[STEP].pos
+    assert end[0] == pytest.approx(p[0] + v[0] * T / 2 + a[0] * T * T / 12, abs=1e-9)
+
+
+def test_stop_at_contact_is_off_with_the_paper() -> None:
+    m = make_machine("impact", paper=True, stop_at_contact=True)
+    assert m.cfg.events.stop_at_contact is False

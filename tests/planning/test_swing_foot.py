@@ -7,6 +7,7 @@ import pytest
 
 from eventwalk.planning.swing_foot import (
     PiecewiseQuintic,
+    least_jerk_end,
     quintic,
     quintic_coeffs,
     quintic_eval,
@@ -107,6 +108,23 @@ def test_stop_trajectory_from_any_state_to_rest() -> None:
         assert _jerk_cost(other) > base
     held = stop_trajectory(p0, v0, a0, T, end=[0.3, 0.1, 0.0]).eval(1.0)
     np.testing.assert_allclose(held[0], [0.3, 0.1, 0.0], atol=1e-12)
+
+
+def test_least_jerk_end_by_hand() -> None:
+    # 0.1 - 0.6 * 0.05 / 2 + 2 * 0.05**2 / 12 = 0.1 - 0.015 + 0.000416667
+    np.testing.assert_allclose(least_jerk_end([0.1], [-0.6], [2.0], 0.05), [0.0854166667],
+                               atol=1e-10)
+
+
+def test_a_stop_that_ends_where_it_started_dips_16_81_v_t() -> None:
+    # eq. (I1) of phases/impact.py: z0 + v T s (1 - s)^3 (1 + 3 s), deepest at s = 1/3
+    T, v = 0.05, -0.8
+    traj = stop_trajectory([0.04], [v], [0.0], T, end=[0.04])
+    s = np.linspace(0.0, 1.0, 3001)
+    z = np.array([traj.eval(float(si) * T)[0][0] for si in s])
+    np.testing.assert_allclose(z, 0.04 + v * T * s * (1 - s) ** 3 * (1 + 3 * s), atol=1e-12)
+    assert z.min() == pytest.approx(0.04 - 16 * 0.8 * T / 81, abs=1e-9)  # 7.9 mm
+    assert s[int(np.argmin(z))] == pytest.approx(1 / 3, abs=1e-3)
 
 
 def test_invalid() -> None:

@@ -14,6 +14,26 @@ distribution is the planned one (the ZMP is still on the stance foot, so the tou
 is asked for no load and yields), and the ZMP and the CoG stay as planned. The planned DSP
 follows at the planned time.
 
+Beyond the paper (``EventConfig.stop_at_contact``, event-based modes): the least-jerk end
+lies ``v_z T / 2 + a_z T^2 / 12`` below where the foot touched. A foot that meets ground it
+did not expect in the middle of its descent (a step up, a heel on an edge the robot thought
+it had passed, after a glide lowered the plan) is commanded down at up to 0.6 m/s, and the
+stop trajectory then drives it 1.4 cm into the ground within ``T``: far faster than the force
+control yields, so the new foot takes the robot's weight on whatever part of it touched and
+lifts the stance foot off (split course 36 of seed 0: the stance foot carries no load for
+150 ms, the whole robot stands on the inner corner of a heel on an edge and tips over it
+sideways). After an early touchdown (not a nominal one, which meets the ground it
+expected at the end of its descent) the stop trajectory then ends at the height where the
+foot touched::
+
+    p_end = (x_0 + v_x T / 2 + a_x T^2 / 12,  y_0 + v_y T / 2 + a_y T^2 / 12,  z_0)   (I1)
+
+(``(x_0, y_0, z_0)``, ``v``, ``a``: the swing foot's commanded state at the contact); along
+the ground the foot still stops on its least-jerk course. The quintic that ends where it
+starts still dips below ``z_0`` and comes back: for ``a_z = 0`` it is
+``z_0 + v_z T s (1 - s)^3 (1 + 3 s)``, ``s = t / T``, whose deepest point is
+``16 |v_z| T / 81`` (at ``s = 1/3``), two fifths of the least-jerk end's ``|v_z| T / 2``.
+
 Beyond the paper (``EventConfig.reglide``, ``impact+glide``): an early contact is not always
 a foothold. The F/T sensor reads the swing foot's own inertia as a contact when its arc
 turns (a stub's re-lift, a fast end of swing), and the stop trajectory then parks the foot
@@ -36,17 +56,22 @@ from eventwalk.phases.base import Command, Phase, PhaseContext
 from eventwalk.phases.common import command_from_sample
 from eventwalk.planning.event_timing import shortened_ssp
 from eventwalk.planning.pattern import PatternSample
-from eventwalk.types import PhaseName
+from eventwalk.planning.swing_foot import least_jerk_end
+from eventwalk.types import PhaseName, Touchdown
 
 
 class Impact(Phase):
     name = PhaseName.IMPACT
 
-    def __init__(self, reglide: bool = False, off_time: float = 0.0) -> None:
+    def __init__(
+        self, reglide: bool = False, off_time: float = 0.0, stop_at_contact: bool = False
+    ) -> None:
         self.reglide = reglide
         """Whether a foot without contact at the planned DSP goes on as a glide."""
         self.off_time = off_time
         """How long its contact must have been off by then [s]."""
+        self.stop_at_contact = stop_at_contact
+        """Whether the stop trajectory ends at the touching height (eq. I1)."""
         self.off_since = math.inf
         """When the swing foot's contact last went off in this phase (inf: it is on)."""
 
@@ -58,7 +83,12 @@ class Impact(Phase):
         t_i = max(cur.t1 - ctx.t, 0.0)
         shortened_ssp(cur.t1 - cur.t0, t_i)  # eq. (2): checks t_i lies within the SSP
         duration = max(min(ctx.cfg.events.stop_time, t_i), ctx.cfg.sim.control_dt)
-        traj = ctx.pattern.stop_swing(ctx.t, duration)
+        end = None
+        if self.stop_at_contact and ctx.touchdown(cur.step) == Touchdown.EARLY:
+            p, v, a = ctx.pattern.timeline.segment_at(ctx.t).swing_at(ctx.t)
+            end = least_jerk_end(p, v, a, duration)
+            end[2] = p[2]
+        traj = ctx.pattern.stop_swing(ctx.t, duration, end)
         end, _, _ = traj.end_state()
         ctx.pattern.set_foothold(cur.step, end)
 

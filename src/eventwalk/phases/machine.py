@@ -74,7 +74,7 @@ class PhaseMachine:
             PhaseName.SSP: SSP(cfg.impact_enabled, cfg.glide_enabled,
                                StubRelift(cfg.events) if cfg.events.stub_relift else None),
             PhaseName.IMPACT: Impact(cfg.glide_enabled and cfg.events.reglide,
-                                     cfg.events.reglide_off),
+                                     cfg.events.reglide_off, cfg.events.stop_at_contact),
             PhaseName.GLIDE: HeightGlide(cfg.height) if cfg.height_enabled else Glide(),
         }
         self.phases.update(extra_phases or {})

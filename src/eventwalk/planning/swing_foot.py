@@ -222,8 +222,17 @@ def stop_trajectory(
     p = np.atleast_1d(np.asarray(p0, dtype=np.float64))
     v = np.atleast_1d(np.asarray(v0, dtype=np.float64))
     a = np.atleast_1d(np.asarray(a0, dtype=np.float64))
-    p1 = p + 0.5 * T * v + (T * T / 12.0) * a if end is None else np.asarray(end, dtype=float)
+    p1 = least_jerk_end(p, v, a, T) if end is None else np.asarray(end, dtype=float)
     return quintic(p, v, a, p1, 0.0, 0.0, T)
+
+
+def least_jerk_end(p0: ArrayLike, v0: ArrayLike, a0: ArrayLike, T: float) -> FloatArray:
+    """The free end point of least integrated squared jerk from ``(p0, v0, a0)`` to rest
+    in ``T``: ``p0 + v0 T / 2 + a0 T^2 / 12``."""
+    p = np.atleast_1d(np.asarray(p0, dtype=np.float64))
+    v = np.atleast_1d(np.asarray(v0, dtype=np.float64))
+    a = np.atleast_1d(np.asarray(a0, dtype=np.float64))
+    return p + 0.5 * T * v + (T * T / 12.0) * a
 
 
 def swing_trajectory(start: ArrayLike, end: ArrayLike, T: float, height: float) -> PiecewiseQuintic:
