@@ -83,12 +83,12 @@ class Impact(Phase):
         t_i = max(cur.t1 - ctx.t, 0.0)
         shortened_ssp(cur.t1 - cur.t0, t_i)  # eq. (2): checks t_i lies within the SSP
         duration = max(min(ctx.cfg.events.stop_time, t_i), ctx.cfg.sim.control_dt)
-        end = None
+        stop_end = None  # the paper's least-jerk end
         if self.stop_at_contact and ctx.touchdown(cur.step) == Touchdown.EARLY:
             p, v, a = ctx.pattern.timeline.segment_at(ctx.t).swing_at(ctx.t)
-            end = least_jerk_end(p, v, a, duration)
-            end[2] = p[2]
-        traj = ctx.pattern.stop_swing(ctx.t, duration, end)
+            stop_end = least_jerk_end(p, v, a, duration)
+            stop_end[2] = p[2]  # eq. (I1): vertically where the foot touched
+        traj = ctx.pattern.stop_swing(ctx.t, duration, stop_end)
         end, _, _ = traj.end_state()
         ctx.pattern.set_foothold(cur.step, end)
 
