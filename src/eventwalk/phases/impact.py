@@ -56,7 +56,6 @@ from eventwalk.phases.base import Command, Phase, PhaseContext
 from eventwalk.phases.common import command_from_sample
 from eventwalk.planning.event_timing import shortened_ssp
 from eventwalk.planning.pattern import PatternSample
-from eventwalk.planning.swing_foot import least_jerk_end
 from eventwalk.types import PhaseName, Touchdown
 
 
@@ -83,12 +82,9 @@ class Impact(Phase):
         t_i = max(cur.t1 - ctx.t, 0.0)
         shortened_ssp(cur.t1 - cur.t0, t_i)  # eq. (2): checks t_i lies within the SSP
         duration = max(min(ctx.cfg.events.stop_time, t_i), ctx.cfg.sim.control_dt)
-        stop_end = None  # the paper's least-jerk end
-        if self.stop_at_contact and ctx.touchdown(cur.step) == Touchdown.EARLY:
-            p, v, a = ctx.pattern.timeline.segment_at(ctx.t).swing_at(ctx.t)
-            stop_end = least_jerk_end(p, v, a, duration)
-            stop_end[2] = p[2]  # eq. (I1): vertically where the foot touched
-        traj = ctx.pattern.stop_swing(ctx.t, duration, stop_end)
+        # eq. (I1): after an early touchdown, vertically where the foot touched
+        hold = self.stop_at_contact and ctx.touchdown(cur.step) == Touchdown.EARLY
+        traj = ctx.pattern.stop_swing(ctx.t, duration, hold_height=hold)
         end, _, _ = traj.end_state()
         ctx.pattern.set_foothold(cur.step, end)
 

@@ -394,7 +394,7 @@ class PatternGenerator:
         return self.timeline.override_zmp(t, zmp)
 
     def stop_swing(
-        self, t: float, duration: float, end: ArrayLike | None = None
+        self, t: float, duration: float, hold_height: bool = False
     ) -> PiecewiseQuintic:
         """See :meth:`Timeline.stop_swing` (immediate in :meth:`sample`)."""
-        return self.timeline.stop_swing(t, duration, end)
+        return self.timeline.stop_swing(t, duration, hold_height)

@@ -30,7 +30,7 @@ from eventwalk.planning.footsteps import Footstep, as_point, check_footsteps
 from eventwalk.planning.segment import Segment, assign_geometry, segment_times
 from eventwalk.planning.support_height import blend_height, height_blends
 from eventwalk.planning.support_limits import SupportLimit
-from eventwalk.planning.swing_foot import PiecewiseQuintic, stop_trajectory
+from eventwalk.planning.swing_foot import PiecewiseQuintic, least_jerk_end, stop_trajectory
 from eventwalk.planning.swing_retarget import MIN_REST, relift_swing, retarget_swing
 from eventwalk.planning.zmp import PiecewiseLinear
 from eventwalk.types import LEFT, FloatArray, Side
@@ -344,17 +344,23 @@ class Timeline:
         return seg
 
     def stop_swing(
-        self, t: float, duration: float, end: ArrayLike | None = None
+        self, t: float, duration: float, hold_height: bool = False
     ) -> PiecewiseQuintic:
         """Stop the swing foot from its state at ``t`` to rest in ``duration`` (paper eq. 2).
 
         The stop trajectory (:func:`~eventwalk.planning.swing_foot.stop_trajectory`) replaces
-        the swing for the rest of the segment; ``end`` defaults to the least-jerk end point.
+        the swing for the rest of the segment and ends at the least-jerk end point; with
+        ``hold_height``, vertically at the height the foot has at ``t`` (eq. I1 of
+        phases/impact.py).
         """
         seg = self.segment_at(t)
         if seg.kind != "SSP":
             raise ValueError(f"no swing foot to stop at t = {t} ({seg.kind})")
         p, v, a = seg.swing_at(t)
+        end = None
+        if hold_height:
+            end = least_jerk_end(p, v, a, duration)
+            end[2] = p[2]
         traj = stop_trajectory(p, v, a, duration, end)
         seg.swing_override = (t, traj)
         return traj
